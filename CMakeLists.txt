@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(vgrasp VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(VGRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(VGRASP_SANITIZE "Build with address + undefined-behaviour sanitizers" OFF)
+
+if(VGRASP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(mujoco 2.2.2 REQUIRED CONFIG)
+find_package(yaml-cpp REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+find_package(spdlog REQUIRED CONFIG)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(assimp 5.2 REQUIRED CONFIG)
+set(OpenGL_GL_PREFERENCE GLVND)
+find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
+find_package(Threads REQUIRED)
+# PCL only for the cloud/PCD bridge: a single translation unit includes its headers.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+
+# Absolute path to the repository, so programs find models/ and scenes/ from any working dir.
+set(VGRASP_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(core)
+add_subdirectory(bench)
+add_subdirectory(sim)
+add_subdirectory(tools)
+if(VGRASP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,33 @@
+#include "vgrasp/core/atomic_file.h"
+
+#include <cstdio>
+#include <fstream>
+
+#include "vgrasp/core/error.h"
+
+namespace vgrasp {
+
+void commit_tmp(const std::string& tmp_path, const std::string& path) {
+  if (std::rename(tmp_path.c_str(), path.c_str()) != 0) {
+    std::remove(tmp_path.c_str());
+    throw Error(path + ": could not be written (rename from temporary failed)");
+  }
+}
+
+void write_file_atomic(const std::string& path, std::string_view contents) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw Error(path + ": cannot open for writing");
+    f.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+    f.flush();
+    if (!f) {
+      f.close();
+      std::remove(tmp.c_str());
+      throw Error(path + ": write failed");
+    }
+  }
+  commit_tmp(tmp, path);
+}
+
+}  // namespace vgrasp

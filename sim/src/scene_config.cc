@@ -1,0 +1,174 @@
+#include "vgrasp/sim/scene_config.h"
+
+#include <filesystem>
+
+#include "vgrasp/core/error.h"
+#include "yaml_util.h"
+
+namespace fs = std::filesystem;
+
+namespace vgrasp::sim {
+
+Eigen::Isometry3d CameraSpec::T_world_cam() const {
+  const Eigen::Vector3d z = (target - position).normalized();  // optical axis
+  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());       // right
+  if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();           // looking straight down
+  x.normalize();
+  const Eigen::Vector3d y = z.cross(x);                        // down in the image
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = x;
+  T.linear().col(1) = y;
+  T.linear().col(2) = z;
+  T.translation() = position;
+  return T;
+}
+
+namespace {
+
+std::string resolve(const fs::path& dir, const std::string& p) {
+  const fs::path q = fs::path(p).is_absolute() ? fs::path(p) : dir / p;
+  return fs::absolute(q).lexically_normal().string();
+}
+
+void load_rig(const std::string& path, SceneConfig& cfg) {
+  YAML::Node r = yu::load_file(path, "rig");
+  const fs::path dir = fs::path(path).parent_path();
+  if (!r["robot"]) throw input_error(path, "robot", "missing (expected mjcf, base pose, park)");
+  const YAML::Node rob = r["robot"];
+  cfg.robot_file = resolve(dir, yu::get_string(rob, "mjcf", path, "robot"));
+  if (!fs::exists(cfg.robot_file))
+    throw input_error(path, "robot.mjcf", "file not found: " + cfg.robot_file);
+  cfg.T_world_base = yu::get_pose(rob, path, "robot");
+  cfg.park_qpos = yu::get_vec(rob, "park", path, "robot", 6);
+
+  const YAML::Node cams = r["cameras"];
+  if (!cams || !cams.IsSequence() || cams.size() == 0)
+    throw input_error(path, "cameras", "expected a non-empty list of cameras");
+  for (size_t i = 0; i < cams.size(); ++i) {
+    const std::string f = "cameras[" + std::to_string(i) + "]";
+    const YAML::Node c = cams[i];
+    CameraSpec cs;
+    cs.name = yu::get_string(c, "name", path, f);
+    // Fig. 13: each camera on a circle about O_f, at an azimuth from X_f, at a height.
+    const double az = yu::get_double(c, "azimuth", path, f);
+    const double dist = yu::positive(c, "distance", path, f);
+    const double z = yu::positive(c, "z", path, f);
+    cs.target = yu::get_vec3(c, "target", path, f, Eigen::Vector3d::Zero());
+    cs.position = Eigen::Vector3d(dist * std::cos(az), dist * std::sin(az), z);
+    cs.fovy = yu::positive(c, "fovy", path, f);
+    if (cs.fovy >= M_PI) throw input_error(path, f + ".fovy", "expected radians in (0, pi)");
+    auto res = yu::get_vec(c, "resolution", path, f, 2);
+    cs.width = static_cast<int>(res[0]);
+    cs.height = static_cast<int>(res[1]);
+    if (cs.width < 16 || cs.height < 16 || cs.width > 4096 || cs.height > 4096)
+      throw input_error(path, f + ".resolution", "expected [width, height] in 16..4096 px");
+    cfg.cameras.push_back(cs);
+  }
+  if (r["box"]) {
+    const YAML::Node b = r["box"];
+    cfg.box.center = yu::get_vec3(b, "center", path, "box");
+    cfg.box.inner = yu::get_vec3(b, "inner", path, "box");
+    cfg.box.wall = yu::positive(b, "wall", path, "box");
+    if ((cfg.box.inner.array() <= 0).any())
+      throw input_error(path, "box.inner", "expected positive extents");
+  }
+  if (r["sensor"]) {
+    const YAML::Node s = r["sensor"];
+    auto& n = cfg.noise;
+    n.enabled = yu::get_bool(s, "noise", path, "sensor", n.enabled);
+    n.subpixel = yu::get_double(s, "subpixel", path, "sensor", n.subpixel);
+    n.baseline = yu::get_double(s, "baseline", path, "sensor", n.baseline);
+    n.edge_jump = yu::get_double(s, "edge_jump", path, "sensor", n.edge_jump);
+    n.edge_dropout = yu::get_double(s, "edge_dropout", path, "sensor", n.edge_dropout);
+    n.hole_probability = yu::get_double(s, "hole_probability", path, "sensor", n.hole_probability);
+    n.quantum = yu::get_double(s, "quantum", path, "sensor", n.quantum);
+    n.min_depth = yu::get_double(s, "min_depth", path, "sensor", n.min_depth);
+    n.max_depth = yu::get_double(s, "max_depth", path, "sensor", n.max_depth);
+    if (!(n.subpixel >= 0 && n.baseline > 0 && n.edge_jump > 0 && n.edge_dropout >= 0 &&
+          n.edge_dropout <= 1 && n.hole_probability >= 0 && n.hole_probability <= 1 &&
+          n.quantum >= 0 && n.min_depth >= 0 && n.max_depth > n.min_depth))
+      throw input_error(path, "sensor", "noise parameters out of range");
+  }
+}
+
+}  // namespace
+
+SceneConfig load_scene(const std::string& path) {
+  SceneConfig cfg;
+  cfg.file = path;
+  YAML::Node n = yu::load_file(path, "scene");
+  const fs::path dir = fs::path(path).parent_path();
+  cfg.name = yu::get_string(n, "name", path, "");
+  cfg.pool_file = resolve(dir, yu::get_string(n, "pool", path, ""));
+  cfg.objects_per_round = yu::get_int(n, "objects_per_round", path, "", cfg.objects_per_round);
+  if (cfg.objects_per_round < 0 || cfg.objects_per_round > 40)
+    throw input_error(path, "objects_per_round", "expected 0..40");
+  cfg.timestep = yu::get_double(n, "timestep", path, "", cfg.timestep);
+  if (!(cfg.timestep > 1e-4 && cfg.timestep <= 0.01))
+    throw input_error(path, "timestep", "expected seconds in (0.0001, 0.01]");
+  if (n["field"]) {
+    auto f = yu::get_vec(n["field"], "size", path, "field", 2);
+    cfg.field = {f[0], f[1]};
+    if (!(f[0] > 0.05 && f[1] > 0.05 && f[0] < 1.0 && f[1] < 1.0))
+      throw input_error(path, "field.size", "expected [x, y] in metres, each in (0.05, 1)");
+  }
+  const YAML::Node bg = n["background"];
+  if (!bg) throw input_error(path, "background", "missing (expected type: steps|pillars|tabletop)");
+  auto& b = cfg.background;
+  const std::string type = yu::get_string(bg, "type", path, "background");
+  if (type == "steps") b.type = Background::Type::Steps;
+  else if (type == "pillars") b.type = Background::Type::Pillars;
+  else if (type == "tabletop") b.type = Background::Type::TableTop;
+  else throw input_error(path, "background.type", "unknown '" + type + "' (expected steps, pillars or tabletop)");
+  if (bg["cells"]) {
+    auto c = yu::get_vec(bg, "cells", path, "background", 2);
+    b.cells_x = static_cast<int>(c[0]);
+    b.cells_y = static_cast<int>(c[1]);
+    if (b.cells_x < 1 || b.cells_y < 1 || b.cells_x > 20 || b.cells_y > 20)
+      throw input_error(path, "background.cells", "expected [nx, ny] in 1..20");
+  }
+  b.block = yu::get_vec3(bg, "block", path, "background", b.block);
+  if ((b.block.array() <= 0).any() || (b.block.array() > 0.5).any())
+    throw input_error(path, "background.block", "expected extents in metres, each in (0, 0.5]");
+  b.min_layers = yu::get_int(bg, "min_layers", path, "background", b.min_layers);
+  b.max_layers = yu::get_int(bg, "max_layers", path, "background", b.max_layers);
+  if (b.min_layers < 0 || b.max_layers < b.min_layers || b.max_layers > 10)
+    throw input_error(path, "background.min_layers/max_layers", "expected 0 <= min <= max <= 10");
+  b.min_height = yu::get_double(bg, "min_height", path, "background", b.min_height);
+  b.max_height = yu::get_double(bg, "max_height", path, "background", b.max_height);
+  if (!(b.min_height > 0 && b.max_height >= b.min_height && b.max_height < 0.5))
+    throw input_error(path, "background.min_height/max_height", "expected 0 < min <= max < 0.5 m");
+  b.empty_probability = yu::get_double(bg, "empty_probability", path, "background", b.empty_probability);
+  if (!(b.empty_probability >= 0 && b.empty_probability <= 1))
+    throw input_error(path, "background.empty_probability", "expected a probability in [0, 1]");
+
+  if (n["settle"]) {
+    const YAML::Node s = n["settle"];
+    auto& st = cfg.settle;
+    st.drop_clearance = yu::get_double(s, "drop_clearance", path, "settle", st.drop_clearance);
+    st.drop_spacing = yu::get_double(s, "drop_spacing", path, "settle", st.drop_spacing);
+    st.max_time = yu::get_double(s, "max_time", path, "settle", st.max_time);
+    st.rest_time = yu::get_double(s, "rest_time", path, "settle", st.rest_time);
+    st.rest_motion = yu::get_double(s, "rest_motion", path, "settle", st.rest_motion);
+    st.rest_angle = yu::get_double(s, "rest_angle", path, "settle", st.rest_angle);
+    st.max_redrops = yu::get_int(s, "max_redrops", path, "settle", st.max_redrops);
+    st.linear_damping = yu::get_double(s, "linear_damping", path, "settle", st.linear_damping);
+    st.angular_damping = yu::get_double(s, "angular_damping", path, "settle", st.angular_damping);
+    if (!(st.drop_clearance >= 0 && st.drop_spacing >= 0 && st.max_time > 0 &&
+          st.rest_time >= 0 && st.rest_motion > 0 && st.rest_angle > 0 && st.max_redrops >= 0 && st.linear_damping >= 0 &&
+          st.angular_damping >= 0))
+      throw input_error(path, "settle", "parameters out of range");
+  }
+  load_rig(resolve(dir, yu::get_string(n, "rig", path, "")), cfg);
+  return cfg;
+}
+
+void use_cameras(SceneConfig& cfg, int n) {
+  if (n < 1 || n > static_cast<int>(cfg.cameras.size()))
+    throw input_error(cfg.file, "cameras",
+                      "asked for " + std::to_string(n) + " cameras; the rig has " +
+                          std::to_string(cfg.cameras.size()));
+  cfg.cameras.resize(static_cast<size_t>(n));
+}
+
+}  // namespace vgrasp::sim

@@ -1,0 +1,29 @@
+#include "vgrasp/sim/sim_backend.h"
+
+#include <mujoco/mujoco.h>
+
+namespace vgrasp::sim {
+
+SimBackend::SimBackend(World& world, const EglContext& egl)
+    : world_(&world), renderer_(world, egl), noise_(world.config().noise) {}
+
+std::vector<std::string> SimBackend::cameras() const {
+  std::vector<std::string> n;
+  for (const auto& c : world_->config().cameras) n.push_back(c.name);
+  return n;
+}
+
+bench::Observation SimBackend::observe() {
+  bench::Observation obs;
+  obs.stamp = world_->data()->time;
+  const auto& cams = world_->config().cameras;
+  for (size_t i = 0; i < cams.size(); ++i) {
+    Frame f = renderer_.render(cams[i], true);
+    apply_depth_noise(f, noise_, world_->seed(), 1000 + 64 * frames_taken_ + i);
+    obs.frames.push_back(std::move(f));
+  }
+  ++frames_taken_;
+  return obs;
+}
+
+}  // namespace vgrasp::sim

@@ -1,0 +1,17 @@
+find_package(GTest 1.12 REQUIRED CONFIG)
+include(GoogleTest)
+
+function(vgrasp_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main vgrasp_sim vgrasp_core_pcl mujoco::mujoco)
+  target_compile_definitions(${name} PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
+  # EGL needs no display; every suite can run headless under ctest.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+vgrasp_test(test_core core/test_frame_cloud.cc)
+vgrasp_test(test_noise sim/test_depth_noise.cc)
+vgrasp_test(test_robot sim/test_robot_model.cc)
+vgrasp_test(test_world sim/test_world.cc)
+vgrasp_test(test_render sim/test_render.cc)
+vgrasp_test(test_bad_input sim/test_bad_input.cc)

@@ -1,0 +1,116 @@
+// Frames become world-frame clouds; geometry checked by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "vgrasp/core/cloud.h"
+#include "vgrasp/core/error.h"
+#include "vgrasp/core/frame_io.h"
+#include "vgrasp/core/pcd_io.h"
+
+using namespace vgrasp;
+
+namespace {
+
+// A camera 1 m above the world origin looking straight down: optical z = -world z, and with
+// x right = world x, y down = -world y.
+Frame plane_frame(double dist) {
+  Frame f;
+  f.camera = "down";
+  f.K = {64, 48, 50.0, 50.0, 31.5, 23.5};
+  f.T_world_cam.linear() << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  f.T_world_cam.translation() = Eigen::Vector3d(0, 0, 1.0);
+  f.depth.assign(64 * 48, static_cast<float>(dist));
+  return f;
+}
+
+}  // namespace
+
+TEST(Cloud, PlaneAtKnownDistanceLandsOnTheWorldPlane) {
+  const Frame f = plane_frame(0.6);
+  const Cloud c = frames_to_cloud({f});
+  ASSERT_EQ(c.size(), 64u * 48u);
+  for (size_t i = 0; i < c.size(); ++i) {
+    const int u = c.pixel[i] % 64, v = c.pixel[i] / 64;
+    // By hand: x = (u - cx) z / fx, world y = -(v - cy) z / fy, world z = 1 - 0.6.
+    EXPECT_NEAR(c.points[i].z(), 0.4, 1e-6);
+    EXPECT_NEAR(c.points[i].x(), (u - 31.5) * 0.6 / 50.0, 1e-6);
+    EXPECT_NEAR(c.points[i].y(), -(v - 23.5) * 0.6 / 50.0, 1e-6);
+    EXPECT_EQ(c.camera[i], 0);
+  }
+}
+
+TEST(Cloud, InvalidPixelsAndWorkspaceCropAreDropped) {
+  Frame f = plane_frame(0.6);
+  f.depth[0] = std::numeric_limits<float>::quiet_NaN();
+  f.depth[1] = 0.f;
+  Workspace ws;
+  ws.min = {0.0, -1.0, -1.0};  // keep x >= 0 only
+  const Cloud c = frames_to_cloud({f}, ws);
+  size_t expected = 0;
+  for (int v = 0; v < 48; ++v)
+    for (int u = 0; u < 64; ++u)
+      if (v * 64 + u > 1 && (u - 31.5) >= 0) ++expected;
+  EXPECT_EQ(c.size(), expected);
+  for (const auto& p : c.points) EXPECT_GE(p.x(), 0.f);
+}
+
+TEST(Cloud, TwoCamerasAreTaggedByIndex) {
+  Frame a = plane_frame(0.5), b = plane_frame(0.7);
+  const Cloud c = frames_to_cloud({a, b});
+  ASSERT_EQ(c.size(), 2u * 64 * 48);
+  EXPECT_NEAR(c.points.front().z(), 0.5, 1e-6);
+  EXPECT_EQ(c.camera.back(), 1);
+  EXPECT_NEAR(c.points.back().z(), 0.3, 1e-6);
+}
+
+TEST(Frame, BadFramesAreRejectedWithAClearError) {
+  Frame f = plane_frame(0.6);
+  Frame nan_k = f;
+  nan_k.K.fx = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(validate(nan_k, "cam"), Error);
+  Frame bad_pose = f;
+  bad_pose.T_world_cam.matrix()(0, 0) = 2.0;
+  EXPECT_THROW(validate(bad_pose, "cam"), Error);
+  Frame empty = f;
+  std::fill(empty.depth.begin(), empty.depth.end(), std::numeric_limits<float>::quiet_NaN());
+  try {
+    validate(empty, "camera1");
+    FAIL() << "no error for an all-invalid frame";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("camera1"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("no valid pixel"), std::string::npos);
+  }
+  Frame short_buf = f;
+  short_buf.depth.pop_back();
+  EXPECT_THROW(validate(short_buf, "cam"), Error);
+}
+
+TEST(FrameIo, DepthPngAndCameraJsonRoundTripInMillimetres) {
+  const auto dir = std::filesystem::temp_directory_path() / "vgrasp_test_frame_io";
+  std::filesystem::create_directories(dir);
+  Frame f = plane_frame(0.6);
+  f.depth[5] = 0.61234f;
+  f.depth[6] = std::numeric_limits<float>::quiet_NaN();
+  write_depth_png_mm((dir / "d.png").string(), f);
+  write_camera_json((dir / "c.json").string(), f);
+  const Frame g = read_frame((dir / "d.png").string(), (dir / "c.json").string());
+  EXPECT_FLOAT_EQ(g.depth[5], 0.612f);  // 1 mm quantum, as realsense-ros publishes
+  EXPECT_TRUE(std::isnan(g.depth[6]));
+  EXPECT_NEAR(g.depth[0], 0.6f, 1e-6);
+  EXPECT_TRUE(g.T_world_cam.isApprox(f.T_world_cam));
+  EXPECT_EQ(g.K.width, 64);
+  EXPECT_FALSE(std::filesystem::exists(dir / "d.png.tmp"));
+}
+
+TEST(PcdIo, WrittenCloudReadsBack) {
+  const auto path = (std::filesystem::temp_directory_path() / "vgrasp_test.pcd").string();
+  const Cloud c = frames_to_cloud({plane_frame(0.6)});
+  write_pcd(path, c);
+  const Cloud r = read_pcd(path);
+  ASSERT_EQ(r.size(), c.size());
+  EXPECT_TRUE(r.points[17].isApprox(c.points[17]));
+  EXPECT_THROW(read_pcd(path + ".missing"), Error);
+}

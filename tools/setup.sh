@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs every Debian package vgrasp needs to build, test and run (Debian 12).
+# Idempotent: packages already present are skipped by apt. Works as root or through sudo.
+set -euo pipefail
+
+PACKAGES=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config git ca-certificates
+  # simulation and off-screen rendering (EGL on Mesa's surfaceless platform)
+  libmujoco-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libopengl-dev libgles-dev
+  # geometry, perception, images, meshes
+  libeigen3-dev libpcl-dev liboctomap-dev libopencv-dev libassimp-dev
+  # configuration, logging, results
+  libyaml-cpp-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev
+)
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "setup.sh: not root and no sudo; run as root" >&2; exit 1; }
+  SUDO="sudo"
+fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup.sh: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+echo "setup.sh: installing ${#missing[@]} packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

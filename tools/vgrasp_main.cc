@@ -1,0 +1,192 @@
+// The vgrasp command line. `vgrasp render` builds a scene from a seed, renders every camera of the
+// rig and writes per camera: 16-bit depth PNG (mm), false-colour depth, segmentation, a world-frame
+// PCD and the camera JSON, plus an RGB overview; then prints a one-screen summary.
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "vgrasp/core/cloud.h"
+#include "vgrasp/core/error.h"
+#include "vgrasp/core/frame_io.h"
+#include "vgrasp/core/pcd_io.h"
+#include "vgrasp/sim/depth_camera.h"
+#include "vgrasp/sim/egl_context.h"
+#include "vgrasp/sim/object_pool.h"
+#include "vgrasp/sim/scene_config.h"
+#include "vgrasp/sim/sim_backend.h"
+#include "vgrasp/sim/world.h"
+
+namespace fs = std::filesystem;
+using namespace vgrasp;
+
+namespace {
+
+const char* kUsage = R"(usage: vgrasp <command> [options]
+
+commands:
+  render   build a scene from a seed, render its cameras, write images, clouds and camera JSON
+  scenes   list the scene files shipped in scenes/
+
+render options:
+  --scene NAME|FILE   steps, pillars, tabletop or a scene YAML            (default steps)
+  --seed N            round seed; seeds >= 1000 are kept for evaluation  (default 1)
+  --cameras N         use the first N cameras of the rig (1 or 2)         (default all)
+  --out DIR           output folder                                       (default out/render)
+  --no-noise          ideal depth (no D435 noise model)
+  --objects a,b,c     place these pool objects instead of a random draw
+  --dump-mjcf FILE    also write the composed MuJoCo model
+)";
+
+struct Args {
+  std::string cmd, scene = "steps", out = "out/render", dump;
+  uint64_t seed = 1;
+  int cameras = 0;
+  bool noise = true;
+  std::vector<std::string> objects;
+};
+
+std::string scene_path(const std::string& s) {
+  if (fs::exists(s)) return s;
+  const fs::path p = fs::path(VGRASP_SOURCE_DIR) / "scenes" / (s + ".yaml");
+  if (fs::exists(p)) return p.string();
+  throw Error("--scene: unknown scene '" + s + "' (expected steps, pillars, tabletop or a YAML file)");
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  if (argc < 2) throw Error(std::string("missing command\n") + kUsage);
+  a.cmd = argv[1];
+  for (int i = 2; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto val = [&]() -> std::string {
+      if (i + 1 >= argc) throw Error(k + ": missing value");
+      return argv[++i];
+    };
+    auto integer = [&](const std::string& v) -> long long {
+      char* end = nullptr;
+      const long long x = std::strtoll(v.c_str(), &end, 10);
+      if (v.empty() || *end) throw Error(k + ": expected an integer, got '" + v + "'");
+      return x;
+    };
+    if (k == "--scene") a.scene = val();
+    else if (k == "--seed") {
+      const long long s = integer(val());
+      if (s < 0) throw Error("--seed: expected a non-negative integer");
+      a.seed = static_cast<uint64_t>(s);
+    } else if (k == "--cameras") a.cameras = static_cast<int>(integer(val()));
+    else if (k == "--out") a.out = val();
+    else if (k == "--no-noise") a.noise = false;
+    else if (k == "--dump-mjcf") a.dump = val();
+    else if (k == "--objects") {
+      std::string v = val(), cur;
+      for (char c : v + ",") {
+        if (c == ',') { if (!cur.empty()) a.objects.push_back(cur); cur.clear(); }
+        else cur += c;
+      }
+    } else if (k == "-h" || k == "--help") { std::cout << kUsage; std::exit(0); }
+    else throw Error("unknown option '" + k + "'\n" + kUsage);
+  }
+  return a;
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int cmd_render(const Args& a) {
+  using clock = std::chrono::steady_clock;
+  auto t0 = clock::now();
+  sim::SceneConfig cfg = sim::load_scene(scene_path(a.scene));
+  if (a.cameras > 0) sim::use_cameras(cfg, a.cameras);
+  const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+  sim::WorldOptions opt;
+  opt.object_names = a.objects;
+  opt.settle = false;
+  sim::World world(cfg, pool, a.seed, opt);
+  if (!a.dump.empty()) std::ofstream(a.dump) << world.mjcf();
+  world.settle();
+  const double t_world = ms_since(t0);
+
+  t0 = clock::now();
+  sim::EglContext egl;
+  sim::SimBackend backend(world, egl);
+  if (!a.noise) {
+    sim::NoiseParams np = cfg.noise;
+    np.enabled = false;
+    backend.set_noise(np);
+  }
+  const double t_ctx = ms_since(t0);
+  t0 = clock::now();
+  bench::Observation obs = backend.observe();
+  const double t_obs = ms_since(t0);
+
+  fs::create_directories(a.out);
+  std::printf("vgrasp render — scene '%s' (%s), seed %llu, %zu camera(s), noise %s\n", cfg.name.c_str(),
+              cfg.file.c_str(), static_cast<unsigned long long>(a.seed), cfg.cameras.size(),
+              a.noise && cfg.noise.enabled ? "D435 model" : "off");
+  std::printf("renderer: %s\n", egl.renderer().c_str());
+  const auto& sr = world.settle_report();
+  std::printf("world: %zu objects, background top %.3f m, settled in %.2f s simulated (%d re-drops), "
+              "max object penetration %.2f mm, built in %.0f ms\n",
+              world.objects().size(), world.background_top(), sr.sim_time, sr.redrops,
+              1000 * world.max_object_penetration(), t_world);
+  std::printf("  %-3s %-16s %8s %8s %8s\n", "id", "object", "x [m]", "y [m]", "z [m]");
+  for (const auto& o : world.objects()) {
+    const Eigen::Vector3d p = world.object_pose(o).translation();
+    std::printf("  %-3d %-16s %8.3f %8.3f %8.3f\n", o.id, o.name.c_str(), p.x(), p.y(), p.z());
+  }
+  std::printf("cameras (EGL context %.0f ms, observation of all cameras %.1f ms):\n", t_ctx, t_obs);
+  for (const auto& f : obs.frames) {
+    const std::string base = (fs::path(a.out) / f.camera).string();
+    write_depth_png_mm(base + "_depth.png", f);
+    write_depth_colour_png(base + "_depth_colour.png", f, 0.4, 1.2);
+    write_segmentation_png(base + "_segmentation.png", f, base + "_object_id.png");
+    write_camera_json(base + "_camera.json", f);
+    const Cloud c = frames_to_cloud({f});
+    write_pcd(base + "_cloud.pcd", c);
+    size_t obj_px = 0;
+    for (int32_t id : f.object_id) obj_px += id > 0;
+    const Eigen::Vector3d t = f.T_world_cam.translation();
+    std::printf("  %-8s %dx%d fx %.1f  at (%.3f, %.3f, %.3f)  valid %5.1f %%  object px %6zu  cloud %zu pts\n",
+                f.camera.c_str(), f.K.width, f.K.height, f.K.fx, t.x(), t.y(), t.z(),
+                100.0 * f.valid_count() / f.depth.size(), obj_px, c.size());
+  }
+  sim::RgbImage rgb = backend.renderer().render_rgb("overview", 848, 480);
+  write_rgb_png((fs::path(a.out) / "overview.png").string(), rgb.width, rgb.height, rgb.rgb);
+  for (const auto& c : cfg.cameras) {
+    sim::RgbImage im = backend.renderer().render_rgb(c.name, c.width, c.height);
+    write_rgb_png((fs::path(a.out) / (c.name + "_rgb.png")).string(), im.width, im.height, im.rgb);
+  }
+  std::printf("wrote %s/{overview.png, <camera>_{depth,depth_colour,segmentation,object_id,rgb}.png, "
+              "<camera>_cloud.pcd, <camera>_camera.json}\n", a.out.c_str());
+  return 0;
+}
+
+int cmd_scenes() {
+  for (const auto& e : fs::directory_iterator(fs::path(VGRASP_SOURCE_DIR) / "scenes"))
+    if (e.path().extension() == ".yaml" && e.path().stem().string().rfind("rig", 0) != 0)
+      std::printf("%s\n", e.path().stem().c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Args a = parse(argc, argv);
+    if (a.cmd == "render") return cmd_render(a);
+    if (a.cmd == "scenes") return cmd_scenes();
+    if (a.cmd == "-h" || a.cmd == "--help" || a.cmd == "help") { std::cout << kUsage; return 0; }
+    throw Error("unknown command '" + a.cmd + "'\n" + kUsage);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vgrasp: error: %s\n", e.what());
+    return 1;
+  }
+}
