@@ -4,6 +4,7 @@ add_library(vgrasp_core
   src/cloud.cc
   src/atomic_file.cc
   src/frame_io.cc
+  src/point_types.cc
 )
 target_include_directories(vgrasp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vgrasp_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)

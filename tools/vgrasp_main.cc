@@ -56,7 +56,8 @@ std::string scene_path(const std::string& s) {
   if (fs::exists(s)) return s;
   const fs::path p = fs::path(VGRASP_SOURCE_DIR) / "scenes" / (s + ".yaml");
   if (fs::exists(p)) return p.string();
-  throw Error("--scene: unknown scene '" + s + "' (expected steps, pillars, tabletop or a YAML file)");
+  throw Error("--scene: unknown scene '" + s +
+              "' (expected steps, pillars, tabletop or a YAML file)");
 }
 
 Args parse(int argc, char** argv) {
@@ -75,23 +76,34 @@ Args parse(int argc, char** argv) {
       if (v.empty() || *end) throw Error(k + ": expected an integer, got '" + v + "'");
       return x;
     };
-    if (k == "--scene") a.scene = val();
+    if (k == "--scene")
+      a.scene = val();
     else if (k == "--seed") {
       const long long s = integer(val());
       if (s < 0) throw Error("--seed: expected a non-negative integer");
       a.seed = static_cast<uint64_t>(s);
-    } else if (k == "--cameras") a.cameras = static_cast<int>(integer(val()));
-    else if (k == "--out") a.out = val();
-    else if (k == "--no-noise") a.noise = false;
-    else if (k == "--dump-mjcf") a.dump = val();
+    } else if (k == "--cameras")
+      a.cameras = static_cast<int>(integer(val()));
+    else if (k == "--out")
+      a.out = val();
+    else if (k == "--no-noise")
+      a.noise = false;
+    else if (k == "--dump-mjcf")
+      a.dump = val();
     else if (k == "--objects") {
       std::string v = val(), cur;
       for (char c : v + ",") {
-        if (c == ',') { if (!cur.empty()) a.objects.push_back(cur); cur.clear(); }
-        else cur += c;
+        if (c == ',') {
+          if (!cur.empty()) a.objects.push_back(cur);
+          cur.clear();
+        } else
+          cur += c;
       }
-    } else if (k == "-h" || k == "--help") { std::cout << kUsage; std::exit(0); }
-    else throw Error("unknown option '" + k + "'\n" + kUsage);
+    } else if (k == "-h" || k == "--help") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else
+      throw Error("unknown option '" + k + "'\n" + kUsage);
   }
   return a;
 }
@@ -128,15 +140,16 @@ int cmd_render(const Args& a) {
   const double t_obs = ms_since(t0);
 
   fs::create_directories(a.out);
-  std::printf("vgrasp render — scene '%s' (%s), seed %llu, %zu camera(s), noise %s\n", cfg.name.c_str(),
-              cfg.file.c_str(), static_cast<unsigned long long>(a.seed), cfg.cameras.size(),
-              a.noise && cfg.noise.enabled ? "D435 model" : "off");
+  std::printf("vgrasp render — scene '%s' (%s), seed %llu, %zu camera(s), noise %s\n",
+              cfg.name.c_str(), cfg.file.c_str(), static_cast<unsigned long long>(a.seed),
+              cfg.cameras.size(), a.noise && cfg.noise.enabled ? "D435 model" : "off");
   std::printf("renderer: %s\n", egl.renderer().c_str());
   const auto& sr = world.settle_report();
-  std::printf("world: %zu objects, background top %.3f m, settled in %.2f s simulated (%d re-drops), "
-              "max object penetration %.2f mm, built in %.0f ms\n",
-              world.objects().size(), world.background_top(), sr.sim_time, sr.redrops,
-              1000 * world.max_object_penetration(), t_world);
+  std::printf(
+      "world: %zu objects, background top %.3f m, settled in %.2f s simulated (%d re-drops), "
+      "max object penetration %.2f mm, built in %.0f ms\n",
+      world.objects().size(), world.background_top(), sr.sim_time, sr.redrops,
+      1000 * world.max_object_penetration(), t_world);
   std::printf("  %-3s %-16s %8s %8s %8s\n", "id", "object", "x [m]", "y [m]", "z [m]");
   for (const auto& o : world.objects()) {
     const Eigen::Vector3d p = world.object_pose(o).translation();
@@ -154,9 +167,11 @@ int cmd_render(const Args& a) {
     size_t obj_px = 0;
     for (int32_t id : f.object_id) obj_px += id > 0;
     const Eigen::Vector3d t = f.T_world_cam.translation();
-    std::printf("  %-8s %dx%d fx %.1f  at (%.3f, %.3f, %.3f)  valid %5.1f %%  object px %6zu  cloud %zu pts\n",
-                f.camera.c_str(), f.K.width, f.K.height, f.K.fx, t.x(), t.y(), t.z(),
-                100.0 * f.valid_count() / f.depth.size(), obj_px, c.size());
+    std::printf(
+        "  %-8s %dx%d fx %.1f  at (%.3f, %.3f, %.3f)  valid %5.1f %%  object px %6zu  cloud %zu "
+        "pts\n",
+        f.camera.c_str(), f.K.width, f.K.height, f.K.fx, t.x(), t.y(), t.z(),
+        100.0 * f.valid_count() / f.depth.size(), obj_px, c.size());
   }
   sim::RgbImage rgb = backend.renderer().render_rgb("overview", 848, 480);
   write_rgb_png((fs::path(a.out) / "overview.png").string(), rgb.width, rgb.height, rgb.rgb);
@@ -164,8 +179,10 @@ int cmd_render(const Args& a) {
     sim::RgbImage im = backend.renderer().render_rgb(c.name, c.width, c.height);
     write_rgb_png((fs::path(a.out) / (c.name + "_rgb.png")).string(), im.width, im.height, im.rgb);
   }
-  std::printf("wrote %s/{overview.png, <camera>_{depth,depth_colour,segmentation,object_id,rgb}.png, "
-              "<camera>_cloud.pcd, <camera>_camera.json}\n", a.out.c_str());
+  std::printf(
+      "wrote %s/{overview.png, <camera>_{depth,depth_colour,segmentation,object_id,rgb}.png, "
+      "<camera>_cloud.pcd, <camera>_camera.json}\n",
+      a.out.c_str());
   return 0;
 }
 
@@ -183,7 +200,10 @@ int main(int argc, char** argv) {
     const Args a = parse(argc, argv);
     if (a.cmd == "render") return cmd_render(a);
     if (a.cmd == "scenes") return cmd_scenes();
-    if (a.cmd == "-h" || a.cmd == "--help" || a.cmd == "help") { std::cout << kUsage; return 0; }
+    if (a.cmd == "-h" || a.cmd == "--help" || a.cmd == "help") {
+      std::cout << kUsage;
+      return 0;
+    }
     throw Error("unknown command '" + a.cmd + "'\n" + kUsage);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vgrasp: error: %s\n", e.what());

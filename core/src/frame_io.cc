@@ -30,7 +30,9 @@ void write_depth_png_mm(const std::string& path, const Frame& f) {
     for (int u = 0; u < f.K.width; ++u) {
       const float z = f.at(u, v);
       img.at<uint16_t>(v, u) =
-          std::isfinite(z) && z > 0 ? static_cast<uint16_t>(std::min(65535.0, std::round(z * 1000.0))) : 0;
+          std::isfinite(z) && z > 0
+              ? static_cast<uint16_t>(std::min(65535.0, std::round(z * 1000.0)))
+              : 0;
     }
   write_png(path, img);
 }
@@ -87,7 +89,8 @@ void write_camera_json(const std::string& path, const Frame& f) {
   write_file_atomic(path, j.dump(2) + "\n");
 }
 
-void write_rgb_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb) {
+void write_rgb_png(const std::string& path, int width, int height,
+                   const std::vector<uint8_t>& rgb) {
   cv::Mat img(height, width, CV_8UC3, const_cast<uint8_t*>(rgb.data()));
   cv::Mat bgr;
   cv::cvtColor(img, bgr, cv::COLOR_RGB2BGR);
@@ -119,7 +122,9 @@ Frame read_frame(const std::string& depth_png, const std::string& camera_json) {
       for (int k = 0; k < 4; ++k) f.T_world_cam.matrix()(i, k) = rows[i][k];
     }
   } catch (const std::exception& e) {
-    throw input_error(camera_json, "", std::string("expected camera, width, height, fx, fy, cx, cy, T_world_cam (") + e.what() + ")");
+    throw input_error(camera_json, "",
+                      std::string("expected camera, width, height, fx, fy, cx, cy, T_world_cam (") +
+                          e.what() + ")");
   }
   if (!std::filesystem::exists(depth_png)) throw input_error(depth_png, "", "file not found");
   cv::Mat img = cv::imread(depth_png, cv::IMREAD_UNCHANGED);

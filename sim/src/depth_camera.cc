@@ -34,7 +34,8 @@ Eigen::Isometry3d optical_pose(const mjModel* m, const mjData* d, int cam) {
   R.col(2) = -R.col(2);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = R;
-  T.translation() = Eigen::Vector3d(d->cam_xpos[3 * cam], d->cam_xpos[3 * cam + 1], d->cam_xpos[3 * cam + 2]);
+  T.translation() =
+      Eigen::Vector3d(d->cam_xpos[3 * cam], d->cam_xpos[3 * cam + 1], d->cam_xpos[3 * cam + 2]);
   (void)m;
   return T;
 }
@@ -50,7 +51,8 @@ struct DepthRenderer::Impl {
   std::vector<uint8_t> cbuf;
 };
 
-DepthRenderer::DepthRenderer(const World& world, const EglContext& egl) : impl_(std::make_unique<Impl>()) {
+DepthRenderer::DepthRenderer(const World& world, const EglContext& egl)
+    : impl_(std::make_unique<Impl>()) {
   egl.make_current();
   auto& I = *impl_;
   I.world = &world;
@@ -183,7 +185,8 @@ Frame raycast_depth(const World& world, const CameraSpec& spec, int threads) {
     for (int v = v0; v < v1; ++v)
       for (int u = 0; u < W; ++u) {
         // Not normalised: its optical-axis component is 1, so mj_ray's distance is the z-depth.
-        const Eigen::Vector3d w = R * Eigen::Vector3d((u - f.K.cx) / f.K.fx, (v - f.K.cy) / f.K.fy, 1.0);
+        const Eigen::Vector3d w =
+            R * Eigen::Vector3d((u - f.K.cx) / f.K.fx, (v - f.K.cy) / f.K.fy, 1.0);
         int geom = -1;
         const mjtNum z = mj_ray(m, d, o.data(), w.data(), groups, 1, -1, &geom);
         if (z >= 0) {

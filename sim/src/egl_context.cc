@@ -19,10 +19,11 @@ std::string egl_error(const char* what) {
 }
 
 EGLDisplay open_display() {
-  auto get_platform_display =
-      reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+      eglGetProcAddress("eglGetPlatformDisplayEXT"));
   if (get_platform_display) {
-    EGLDisplay d = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+    EGLDisplay d =
+        get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
     if (d != EGL_NO_DISPLAY && eglInitialize(d, nullptr, nullptr)) return d;
     auto query_devices =
         reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
@@ -46,9 +47,22 @@ EGLDisplay open_display() {
 EglContext::EglContext() {
   EGLDisplay dpy = open_display();
   display_ = dpy;
-  const EGLint cfg_attr[] = {EGL_RED_SIZE,   8, EGL_GREEN_SIZE,      8,  EGL_BLUE_SIZE,       8,
-                             EGL_ALPHA_SIZE, 8, EGL_DEPTH_SIZE,      24, EGL_STENCIL_SIZE,    8,
-                             EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,    EGL_SURFACE_TYPE, EGL_PBUFFER_BIT,
+  const EGLint cfg_attr[] = {EGL_RED_SIZE,
+                             8,
+                             EGL_GREEN_SIZE,
+                             8,
+                             EGL_BLUE_SIZE,
+                             8,
+                             EGL_ALPHA_SIZE,
+                             8,
+                             EGL_DEPTH_SIZE,
+                             24,
+                             EGL_STENCIL_SIZE,
+                             8,
+                             EGL_RENDERABLE_TYPE,
+                             EGL_OPENGL_BIT,
+                             EGL_SURFACE_TYPE,
+                             EGL_PBUFFER_BIT,
                              EGL_NONE};
   EGLConfig cfg;
   EGLint n = 0;

@@ -19,7 +19,8 @@ inline std::string quat(const Eigen::Quaterniond& q) {
   return num(q.w()) + " " + num(q.x()) + " " + num(q.y()) + " " + num(q.z());
 }
 inline std::string pose_attrs(const Eigen::Isometry3d& T) {
-  return "pos=\"" + vec(T.translation()) + "\" quat=\"" + quat(Eigen::Quaterniond(T.linear())) + "\"";
+  return "pos=\"" + vec(T.translation()) + "\" quat=\"" + quat(Eigen::Quaterniond(T.linear())) +
+         "\"";
 }
 
 }  // namespace vgrasp::sim::mjcf

@@ -3,9 +3,9 @@
 #include <mujoco/mujoco.h>
 #include <yaml-cpp/yaml.h>
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -20,12 +20,16 @@ namespace vgrasp::sim {
 double Primitive::volume() const {
   const auto& s = size;
   switch (type) {
-    case Type::Box: return 8.0 * s.x() * s.y() * s.z();
-    case Type::Sphere: return 4.0 / 3.0 * M_PI * s.x() * s.x() * s.x();
-    case Type::Cylinder: return M_PI * s.x() * s.x() * 2.0 * s.y();
+    case Type::Box:
+      return 8.0 * s.x() * s.y() * s.z();
+    case Type::Sphere:
+      return 4.0 / 3.0 * M_PI * s.x() * s.x() * s.x();
+    case Type::Cylinder:
+      return M_PI * s.x() * s.x() * 2.0 * s.y();
     case Type::Capsule:
       return M_PI * s.x() * s.x() * 2.0 * s.y() + 4.0 / 3.0 * M_PI * s.x() * s.x() * s.x();
-    case Type::Ellipsoid: return 4.0 / 3.0 * M_PI * s.x() * s.y() * s.z();
+    case Type::Ellipsoid:
+      return 4.0 / 3.0 * M_PI * s.x() * s.y() * s.z();
   }
   return 0.0;
 }
@@ -35,17 +39,29 @@ double ObjectSpec::bounding_radius() const {
   for (const auto& p : parts) {
     double ext = 0.0;
     switch (p.type) {
-      case Primitive::Type::Box: ext = p.size.norm(); break;
-      case Primitive::Type::Sphere: ext = p.size.x(); break;
-      case Primitive::Type::Cylinder: ext = std::hypot(p.size.x(), p.size.y()); break;
-      case Primitive::Type::Capsule: ext = p.size.x() + p.size.y(); break;
-      case Primitive::Type::Ellipsoid: ext = p.size.maxCoeff(); break;
+      case Primitive::Type::Box:
+        ext = p.size.norm();
+        break;
+      case Primitive::Type::Sphere:
+        ext = p.size.x();
+        break;
+      case Primitive::Type::Cylinder:
+        ext = std::hypot(p.size.x(), p.size.y());
+        break;
+      case Primitive::Type::Capsule:
+        ext = p.size.x() + p.size.y();
+        break;
+      case Primitive::Type::Ellipsoid:
+        ext = p.size.maxCoeff();
+        break;
     }
     r = std::max(r, p.T_obj_part.translation().norm() + ext);
   }
   for (size_t i = 0; i + 2 < mesh.vertices.size(); i += 3)
-    r = std::max(r, double(Eigen::Vector3f(mesh.vertices[i], mesh.vertices[i + 1],
-                                           mesh.vertices[i + 2]).norm()));
+    r = std::max(
+        r,
+        double(
+            Eigen::Vector3f(mesh.vertices[i], mesh.vertices[i + 1], mesh.vertices[i + 2]).norm()));
   return r > 0.0 ? r : 0.05;  // MJCF objects: a conservative default
 }
 
@@ -61,7 +77,8 @@ MeshData load_mesh(const std::string& path, double scale) {
   const aiScene* sc = imp.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                              aiProcess_PreTransformVertices);
   if (!sc || !sc->mRootNode || sc->mNumMeshes == 0)
-    throw input_error(path, "", std::string("assimp cannot read this mesh: ") + imp.GetErrorString());
+    throw input_error(path, "",
+                      std::string("assimp cannot read this mesh: ") + imp.GetErrorString());
   MeshData md;
   for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi) {
     const aiMesh* m = sc->mMeshes[mi];
@@ -73,7 +90,8 @@ MeshData load_mesh(const std::string& path, double scale) {
     }
     for (unsigned f = 0; f < m->mNumFaces; ++f) {
       if (m->mFaces[f].mNumIndices != 3) continue;
-      for (int k = 0; k < 3; ++k) md.faces.push_back(base + static_cast<int>(m->mFaces[f].mIndices[k]));
+      for (int k = 0; k < 3; ++k)
+        md.faces.push_back(base + static_cast<int>(m->mFaces[f].mIndices[k]));
     }
   }
   if (md.faces.empty() || md.vertices.size() < 12)
@@ -92,22 +110,27 @@ MeshData load_mesh(const std::string& path, double scale) {
 
 namespace {
 
-Primitive::Type parse_type(const std::string& s, const std::string& file, const std::string& field) {
+Primitive::Type parse_type(const std::string& s, const std::string& file,
+                           const std::string& field) {
   if (s == "box") return Primitive::Type::Box;
   if (s == "sphere") return Primitive::Type::Sphere;
   if (s == "cylinder") return Primitive::Type::Cylinder;
   if (s == "capsule") return Primitive::Type::Capsule;
   if (s == "ellipsoid") return Primitive::Type::Ellipsoid;
-  throw input_error(file, field,
-                    "unknown type '" + s + "' (expected box, sphere, cylinder, capsule, ellipsoid, ring)");
+  throw input_error(
+      file, field,
+      "unknown type '" + s + "' (expected box, sphere, cylinder, capsule, ellipsoid, ring)");
 }
 
 size_t size_count(Primitive::Type t) {
   switch (t) {
-    case Primitive::Type::Sphere: return 1;
+    case Primitive::Type::Sphere:
+      return 1;
     case Primitive::Type::Cylinder:
-    case Primitive::Type::Capsule: return 2;
-    default: return 3;
+    case Primitive::Type::Capsule:
+      return 2;
+    default:
+      return 3;
   }
 }
 
@@ -150,12 +173,14 @@ ObjectPool load_pool(const std::string& path) {
   for (size_t i = 0; i < objs.size(); ++i) {
     const YAML::Node o = objs[i];
     const std::string field = "objects[" + std::to_string(i) + "]";
-    if (!o.IsMap()) throw input_error(path, field, "expected a map with name, mass, parts/mesh/mjcf");
+    if (!o.IsMap())
+      throw input_error(path, field, "expected a map with name, mass, parts/mesh/mjcf");
     ObjectSpec s;
     s.source = path + ": " + field;
     s.name = yu::get_string(o, "name", path, field);
     if (s.name.empty() || s.name.find_first_of(" \t\"<>&") != std::string::npos)
-      throw input_error(path, field + ".name", "expected a non-empty name without spaces or quotes");
+      throw input_error(path, field + ".name",
+                        "expected a non-empty name without spaces or quotes");
     if (!names.insert(s.name).second)
       throw input_error(path, field + ".name", "duplicate object name '" + s.name + "'");
     const std::string f = field + " (" + s.name + ")";
@@ -210,10 +235,12 @@ ObjectPool load_pool(const std::string& path) {
       mjModel* m = mj_loadXML(s.mjcf_file.c_str(), nullptr, err, sizeof err);
       if (!m) throw input_error(s.mjcf_file, "", std::string("MuJoCo rejected the MJCF: ") + err);
       const int body = mj_name2id(m, mjOBJ_BODY, s.name.c_str());
-      const bool free = body >= 0 && m->body_jntadr[body] >= 0 && m->jnt_type[m->body_jntadr[body]] == mjJNT_FREE;
+      const bool free =
+          body >= 0 && m->body_jntadr[body] >= 0 && m->jnt_type[m->body_jntadr[body]] == mjJNT_FREE;
       mj_deleteModel(m);
       if (!free)
-        throw input_error(s.mjcf_file, "", "expected a body named '" + s.name + "' with a free joint");
+        throw input_error(s.mjcf_file, "",
+                          "expected a body named '" + s.name + "' with a free joint");
     }
     pool.objects.push_back(std::move(s));
   }

@@ -14,7 +14,7 @@ Eigen::Isometry3d CameraSpec::T_world_cam() const {
   Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());       // right
   if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();           // looking straight down
   x.normalize();
-  const Eigen::Vector3d y = z.cross(x);                        // down in the image
+  const Eigen::Vector3d y = z.cross(x);  // down in the image
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear().col(0) = x;
   T.linear().col(1) = y;
@@ -116,10 +116,15 @@ SceneConfig load_scene(const std::string& path) {
   if (!bg) throw input_error(path, "background", "missing (expected type: steps|pillars|tabletop)");
   auto& b = cfg.background;
   const std::string type = yu::get_string(bg, "type", path, "background");
-  if (type == "steps") b.type = Background::Type::Steps;
-  else if (type == "pillars") b.type = Background::Type::Pillars;
-  else if (type == "tabletop") b.type = Background::Type::TableTop;
-  else throw input_error(path, "background.type", "unknown '" + type + "' (expected steps, pillars or tabletop)");
+  if (type == "steps")
+    b.type = Background::Type::Steps;
+  else if (type == "pillars")
+    b.type = Background::Type::Pillars;
+  else if (type == "tabletop")
+    b.type = Background::Type::TableTop;
+  else
+    throw input_error(path, "background.type",
+                      "unknown '" + type + "' (expected steps, pillars or tabletop)");
   if (bg["cells"]) {
     auto c = yu::get_vec(bg, "cells", path, "background", 2);
     b.cells_x = static_cast<int>(c[0]);
@@ -138,7 +143,8 @@ SceneConfig load_scene(const std::string& path) {
   b.max_height = yu::get_double(bg, "max_height", path, "background", b.max_height);
   if (!(b.min_height > 0 && b.max_height >= b.min_height && b.max_height < 0.5))
     throw input_error(path, "background.min_height/max_height", "expected 0 < min <= max < 0.5 m");
-  b.empty_probability = yu::get_double(bg, "empty_probability", path, "background", b.empty_probability);
+  b.empty_probability =
+      yu::get_double(bg, "empty_probability", path, "background", b.empty_probability);
   if (!(b.empty_probability >= 0 && b.empty_probability <= 1))
     throw input_error(path, "background.empty_probability", "expected a probability in [0, 1]");
 
@@ -154,9 +160,9 @@ SceneConfig load_scene(const std::string& path) {
     st.max_redrops = yu::get_int(s, "max_redrops", path, "settle", st.max_redrops);
     st.linear_damping = yu::get_double(s, "linear_damping", path, "settle", st.linear_damping);
     st.angular_damping = yu::get_double(s, "angular_damping", path, "settle", st.angular_damping);
-    if (!(st.drop_clearance >= 0 && st.drop_spacing >= 0 && st.max_time > 0 &&
-          st.rest_time >= 0 && st.rest_motion > 0 && st.rest_angle > 0 && st.max_redrops >= 0 && st.linear_damping >= 0 &&
-          st.angular_damping >= 0))
+    if (!(st.drop_clearance >= 0 && st.drop_spacing >= 0 && st.max_time > 0 && st.rest_time >= 0 &&
+          st.rest_motion > 0 && st.rest_angle > 0 && st.max_redrops >= 0 &&
+          st.linear_damping >= 0 && st.angular_damping >= 0))
       throw input_error(path, "settle", "parameters out of range");
   }
   load_rig(resolve(dir, yu::get_string(n, "rig", path, "")), cfg);

@@ -2,13 +2,13 @@
 
 #include <mujoco/mujoco.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "mjcf_text.h"
 #include "vgrasp/core/error.h"
@@ -68,11 +68,16 @@ Eigen::Quaterniond random_rotation(Rng& r) {
 
 const char* type_name(Primitive::Type t) {
   switch (t) {
-    case Primitive::Type::Box: return "box";
-    case Primitive::Type::Sphere: return "sphere";
-    case Primitive::Type::Cylinder: return "cylinder";
-    case Primitive::Type::Capsule: return "capsule";
-    case Primitive::Type::Ellipsoid: return "ellipsoid";
+    case Primitive::Type::Box:
+      return "box";
+    case Primitive::Type::Sphere:
+      return "sphere";
+    case Primitive::Type::Cylinder:
+      return "cylinder";
+    case Primitive::Type::Capsule:
+      return "capsule";
+    case Primitive::Type::Ellipsoid:
+      return "ellipsoid";
   }
   return "box";
 }
@@ -93,10 +98,12 @@ std::vector<BlockGeom> make_background(const SceneConfig& cfg, Rng& rng) {
       const double x = -cfg.field.x() / 2 + (i + 0.5) * cx;
       const double y = -cfg.field.y() / 2 + (j + 0.5) * cy;
       if (b.type == Background::Type::Steps) {
-        const int layers = b.min_layers + static_cast<int>(rng.below(b.max_layers - b.min_layers + 1));
+        const int layers =
+            b.min_layers + static_cast<int>(rng.below(b.max_layers - b.min_layers + 1));
         if (layers == 0) continue;
         const double h = layers * b.block.z();
-        out.push_back({{x, y, h / 2}, {std::min(b.block.x(), cx) / 2, std::min(b.block.y(), cy) / 2, h / 2}});
+        out.push_back(
+            {{x, y, h / 2}, {std::min(b.block.x(), cx) / 2, std::min(b.block.y(), cy) / 2, h / 2}});
       } else {
         const double u = rng.uniform();
         const double h = rng.uniform(b.min_height, b.max_height);
@@ -112,15 +119,18 @@ std::vector<BlockGeom> make_background(const SceneConfig& cfg, Rng& rng) {
 
 std::string object_xml(const ObjectSpec& o, std::string& assets) {
   using namespace mjcf;
-  std::string rgba = num(o.rgba[0]) + " " + num(o.rgba[1]) + " " + num(o.rgba[2]) + " " + num(o.rgba[3]);
-  // Torsional and rolling friction (condim 6) so round objects stop rolling as real ones do on wood.
+  std::string rgba =
+      num(o.rgba[0]) + " " + num(o.rgba[1]) + " " + num(o.rgba[2]) + " " + num(o.rgba[3]);
+  // Torsional and rolling friction (condim 6) so round objects stop rolling as real ones do on
+  // wood.
   std::string friction = num(o.friction) + " 0.005 0.0005";
   std::string s = "    <body name=\"" + o.name + "\" pos=\"0 0 -1\">\n      <freejoint name=\"" +
                   o.name + "\"/>\n";
   // Stiff contacts (5 ms time constant): the default 20 ms lets wedged objects sink millimetres
   // into each other and creep apart for seconds.
-  const std::string geom_common = " condim=\"6\" solref=\"0.005 1\" solimp=\"0.95 0.99 0.001\" friction=\"" +
-                                  friction + "\" rgba=\"" + rgba + "\"";
+  const std::string geom_common =
+      " condim=\"6\" solref=\"0.005 1\" solimp=\"0.95 0.99 0.001\" friction=\"" + friction +
+      "\" rgba=\"" + rgba + "\"";
   if (o.kind() == ObjectSpec::Kind::Primitives) {
     double vol = 0;
     for (const auto& p : o.parts) vol += p.volume();
@@ -128,8 +138,9 @@ std::string object_xml(const ObjectSpec& o, std::string& assets) {
     for (size_t k = 0; k < o.parts.size(); ++k) {
       const auto& p = o.parts[k];
       const int n = p.type == Primitive::Type::Sphere ? 1
-                    : (p.type == Primitive::Type::Cylinder || p.type == Primitive::Type::Capsule) ? 2
-                                                                                                  : 3;
+                    : (p.type == Primitive::Type::Cylinder || p.type == Primitive::Type::Capsule)
+                        ? 2
+                        : 3;
       std::string size = num(p.size[0]);
       for (int j = 1; j < n; ++j) size += " " + num(p.size[j]);
       s += "      <geom name=\"" + o.name + "/" + std::to_string(k) + "\" type=\"" +
@@ -140,7 +151,8 @@ std::string object_xml(const ObjectSpec& o, std::string& assets) {
     std::ostringstream v, f;
     for (size_t i = 0; i < o.mesh.vertices.size(); ++i) v << (i ? " " : "") << o.mesh.vertices[i];
     for (size_t i = 0; i < o.mesh.faces.size(); ++i) f << (i ? " " : "") << o.mesh.faces[i];
-    assets += "    <mesh name=\"" + o.name + "_mesh\" vertex=\"" + v.str() + "\" face=\"" + f.str() + "\"/>\n";
+    assets += "    <mesh name=\"" + o.name + "_mesh\" vertex=\"" + v.str() + "\" face=\"" +
+              f.str() + "\"/>\n";
     s += "      <geom name=\"" + o.name + "/0\" type=\"mesh\" mesh=\"" + o.name +
          "_mesh\" mass=\"" + num(o.mass) + "\"" + geom_common + "/>\n";
   }
@@ -173,13 +185,19 @@ struct World::Impl {
   void drop(const PlacedObject& o, int slot) {
     const ObjectSpec& spec = pool->objects[o.pool_index];
     const double r = std::min(spec.bounding_radius(), 0.08);
-    const double mx = std::max(0.0, cfg.field.x() / 2 - r), my = std::max(0.0, cfg.field.y() / 2 - r);
+    const double mx = std::max(0.0, cfg.field.x() / 2 - r),
+                 my = std::max(0.0, cfg.field.y() / 2 - r);
     const double x = drop_rng.uniform(-mx, mx), y = drop_rng.uniform(-my, my);
     const double z = top() + cfg.settle.drop_clearance + r + slot * cfg.settle.drop_spacing;
     const Eigen::Quaterniond q = random_rotation(drop_rng);
     mjtNum* qp = d->qpos + o.qpos_adr;
-    qp[0] = x; qp[1] = y; qp[2] = z;
-    qp[3] = q.w(); qp[4] = q.x(); qp[5] = q.y(); qp[6] = q.z();
+    qp[0] = x;
+    qp[1] = y;
+    qp[2] = z;
+    qp[3] = q.w();
+    qp[4] = q.x();
+    qp[5] = q.y();
+    qp[6] = q.z();
     std::fill(d->qvel + o.qvel_adr, d->qvel + o.qvel_adr + 6, 0.0);
     ++drops;
   }
@@ -206,7 +224,8 @@ World::World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed, cons
   {
     std::unique_ptr<mjModel, ModelDeleter> robot(load_mjcf(cfg.robot_file, cfg.robot_file));
     if (robot->nq < 6 || mj_name2id(robot.get(), mjOBJ_BODY, "mico2_base") < 0)
-      throw input_error(cfg.robot_file, "", "expected the Mico2 model (body 'mico2_base', >= 6 joints)");
+      throw input_error(cfg.robot_file, "",
+                        "expected the Mico2 model (body 'mico2_base', >= 6 joints)");
   }
   TempDir tmp;
   const std::string robot_copy = (tmp.path / "robot.xml").string();
@@ -232,8 +251,8 @@ World::World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed, cons
     const int n = opt.num_objects >= 0 ? opt.num_objects : cfg.objects_per_round;
     if (n > static_cast<int>(pool.objects.size()))
       throw input_error(pool.file, "objects",
-                        "pool has " + std::to_string(pool.objects.size()) + " objects; the scene asks for " +
-                            std::to_string(n));
+                        "pool has " + std::to_string(pool.objects.size()) +
+                            " objects; the scene asks for " + std::to_string(n));
     std::vector<int> idx(pool.objects.size());
     for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
     Rng sel(seed, kSelection);
@@ -261,8 +280,8 @@ World::World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed, cons
       const std::string copy = "object_" + o.name + ".xml";
       std::ofstream(tmp.path / copy) << read_text(o.mjcf_file);
       includes += "  <include file=\"" + copy + "\"/>\n";
-    }
-    else bodies += object_xml(o, assets);
+    } else
+      bodies += object_xml(o, assets);
   }
   std::ostringstream x;
   x << "<mujoco model=\"vgrasp_" << cfg.name << "\">\n"
@@ -272,12 +291,14 @@ World::World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed, cons
     << "  <option timestep=\"" << num(cfg.timestep)
     << "\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"10\"/>\n"
     << "  <size njmax=\"2000\" nconmax=\"500\"/>\n"
-    << "  <visual>\n    <global offwidth=\"" << maxw << "\" offheight=\"" << maxh << "\"/>\n"
+    << "  <visual>\n    <global offwidth=\"" << maxw << "\" offheight=\"" << maxh
+    << "\"/>\n"
     // multisampling corrupts depth (dependency-measurements §2): keep it off.
     << "    <quality offsamples=\"0\"/>\n"
     << "    <headlight ambient=\"0.35 0.35 0.35\" diffuse=\"0.5 0.5 0.5\"/>\n  </visual>\n"
     << "  <asset>\n"
-    << "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.72 0.72 0.70\" rgb2=\"0.62 0.62 0.60\" width=\"256\" height=\"256\"/>\n"
+    << "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.72 0.72 0.70\" "
+       "rgb2=\"0.62 0.62 0.60\" width=\"256\" height=\"256\"/>\n"
     << "    <material name=\"table\" texture=\"grid\" texrepeat=\"12 12\"/>\n"
     << "    <material name=\"wood\" rgba=\"0.76 0.60 0.38 1\"/>\n"
     << "    <material name=\"box\" rgba=\"0.25 0.45 0.70 1\"/>\n"
@@ -287,18 +308,19 @@ World::World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed, cons
     << "    <light directional=\"true\" pos=\"0 0 2\" dir=\"0 0 -1\" diffuse=\"0.6 0.6 0.6\"/>\n"
     // A plane, not a box: MuJoCo's plane colliders give cylinders several contacts, where the
     // generic convex collider gives one and lets them rock.
-    << "    <geom name=\"table\" type=\"plane\" size=\"" << num(cfg.table_half) << " " << num(cfg.table_half)
-    << " 0.05\" material=\"table\"/>\n";
+    << "    <geom name=\"table\" type=\"plane\" size=\"" << num(cfg.table_half) << " "
+    << num(cfg.table_half) << " 0.05\" material=\"table\"/>\n";
   for (size_t i = 0; i < I.blocks.size(); ++i)
     x << "    <geom name=\"block_" << i << "\" type=\"box\" size=\"" << vec(I.blocks[i].half)
-      << "\" pos=\"" << vec(I.blocks[i].center) << "\" material=\"wood\" friction=\"0.6 0.005 0.0001\"/>\n";
+      << "\" pos=\"" << vec(I.blocks[i].center)
+      << "\" material=\"wood\" friction=\"0.6 0.005 0.0001\"/>\n";
   {
     const auto& b = cfg.box;
     const double hx = b.inner.x() / 2, hy = b.inner.y() / 2, hz = b.inner.z() / 2, w = b.wall / 2;
     const Eigen::Vector3d c = b.center;
     auto wall = [&](const char* n, Eigen::Vector3d p, Eigen::Vector3d h) {
-      x << "    <geom name=\"box_" << n << "\" type=\"box\" size=\"" << vec(h) << "\" pos=\"" << vec(c + p)
-        << "\" material=\"box\"/>\n";
+      x << "    <geom name=\"box_" << n << "\" type=\"box\" size=\"" << vec(h) << "\" pos=\""
+        << vec(c + p) << "\" material=\"box\"/>\n";
     };
     wall("bottom", {0, 0, w}, {hx + 2 * w, hy + 2 * w, w});
     wall("xp", {hx + w, 0, hz + 2 * w}, {w, hy + 2 * w, hz});
@@ -310,10 +332,11 @@ World::World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed, cons
     // MuJoCo cameras look along -z with y up; the optical frame is that turned by pi about x.
     const Eigen::Isometry3d T = c.T_world_cam();
     const Eigen::Vector3d xr = T.linear().col(0), yu = -T.linear().col(1);
-    x << "    <camera name=\"" << c.name << "\" pos=\"" << vec(c.position) << "\" xyaxes=\"" << vec(xr)
-      << " " << vec(yu) << "\" fovy=\"" << num(c.fovy * 180.0 / M_PI) << "\"/>\n";
+    x << "    <camera name=\"" << c.name << "\" pos=\"" << vec(c.position) << "\" xyaxes=\""
+      << vec(xr) << " " << vec(yu) << "\" fovy=\"" << num(c.fovy * 180.0 / M_PI) << "\"/>\n";
   }
-  x << "    <camera name=\"overview\" pos=\"-0.75 -0.75 0.85\" xyaxes=\"0.7071 -0.7071 0 0.38 0.38 0.84\" fovy=\"45\"/>\n";
+  x << "    <camera name=\"overview\" pos=\"-0.75 -0.75 0.85\" xyaxes=\"0.7071 -0.7071 0 0.38 0.38 "
+       "0.84\" fovy=\"45\"/>\n";
   x << bodies << "  </worldbody>\n</mujoco>\n";
   I.xml = x.str();
   const std::string scene_path = (tmp.path / "scene.xml").string();
@@ -324,7 +347,8 @@ World::World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed, cons
     if (!m) {
       std::string which = cfg.file;
       for (int idx : chosen)
-        if (pool.objects[idx].kind() == ObjectSpec::Kind::Mjcf) which += " (with " + pool.objects[idx].mjcf_file + ")";
+        if (pool.objects[idx].kind() == ObjectSpec::Kind::Mjcf)
+          which += " (with " + pool.objects[idx].mjcf_file + ")";
       throw input_error(which, "", std::string("MuJoCo rejected the composed scene: ") + err);
     }
     I.m.reset(m);
@@ -362,10 +386,12 @@ World::World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed, cons
     o.pool_index = idx;
     o.body = mj_name2id(m, mjOBJ_BODY, o.name.c_str());
     if (o.body < 0)
-      throw input_error(pool.objects[idx].source, "name", "no body named '" + o.name + "' in the model");
+      throw input_error(pool.objects[idx].source, "name",
+                        "no body named '" + o.name + "' in the model");
     const int jadr = m->body_jntadr[o.body];
     if (jadr < 0 || m->jnt_type[jadr] != mjJNT_FREE)
-      throw input_error(pool.objects[idx].source, "mjcf", "body '" + o.name + "' needs a free joint");
+      throw input_error(pool.objects[idx].source, "mjcf",
+                        "body '" + o.name + "' needs a free joint");
     o.qpos_adr = m->jnt_qposadr[jadr];
     o.qvel_adr = m->jnt_dofadr[jadr];
     for (int g = 0; g < m->ngeom; ++g) {
@@ -395,7 +421,8 @@ double World::background_top() const { return impl_->top(); }
 bool World::object_in_field(const PlacedObject& o) const { return impl_->in_field(o); }
 
 int World::object_of_geom(int geom) const {
-  return geom >= 0 && geom < static_cast<int>(impl_->geom_object.size()) ? impl_->geom_object[geom] : 0;
+  return geom >= 0 && geom < static_cast<int>(impl_->geom_object.size()) ? impl_->geom_object[geom]
+                                                                         : 0;
 }
 
 Eigen::Isometry3d World::object_pose(const PlacedObject& o) const {
@@ -425,7 +452,10 @@ void World::settle() {
   // While settling, the objects' free joints get a little damping: MuJoCo's single-point
   // cylinder contacts let a lying cylinder rock for ever, which a hand-placed real object does
   // not. It is removed once everything rests, so grasps see undamped objects.
-  struct Saved { int adr; mjtNum v; };
+  struct Saved {
+    int adr;
+    mjtNum v;
+  };
   std::vector<Saved> saved;
   for (const auto& o : I.objects)
     for (int k = 0; k < 6; ++k) {
@@ -433,8 +463,11 @@ void World::settle() {
       I.m->dof_damping[o.qvel_adr + k] = k < 3 ? st.linear_damping : st.angular_damping;
     }
   struct Restore {
-    mjModel* m; std::vector<Saved>& s;
-    ~Restore() { for (const auto& x : s) m->dof_damping[x.adr] = x.v; }
+    mjModel* m;
+    std::vector<Saved>& s;
+    ~Restore() {
+      for (const auto& x : s) m->dof_damping[x.adr] = x.v;
+    }
   } restore{I.m.get(), saved};
   std::vector<int> redrops(I.objects.size(), 0);
   int calm = 0;
@@ -451,9 +484,10 @@ void World::settle() {
         if (++redrops[i] > st.max_redrops) {
           const mjtNum* v = d->qvel + I.objects[i].qvel_adr;
           char b[160];
-          std::snprintf(b, sizeof b, "object '%s' still moving (%.3f m/s) after %d re-drops (seed %llu)",
-                        I.objects[i].name.c_str(), std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]),
-                        st.max_redrops, static_cast<unsigned long long>(I.seed));
+          std::snprintf(
+              b, sizeof b, "object '%s' still moving (%.3f m/s) after %d re-drops (seed %llu)",
+              I.objects[i].name.c_str(), std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]),
+              st.max_redrops, static_cast<unsigned long long>(I.seed));
           throw Error(I.cfg.file + ": settle: " + b);
         }
         I.drop(I.objects[i], slot++);
@@ -472,7 +506,8 @@ void World::settle() {
         if (I.in_field(I.objects[i])) continue;
         if (++redrops[i] > st.max_redrops)
           throw Error(I.cfg.file + ": settle: object '" + I.objects[i].name + "' left the field " +
-                      std::to_string(st.max_redrops) + " times (seed " + std::to_string(I.seed) + ")");
+                      std::to_string(st.max_redrops) + " times (seed " + std::to_string(I.seed) +
+                      ")");
         I.drop(I.objects[i], slot++);
         ++I.report.redrops;
         budget = step * dt + st.max_time;

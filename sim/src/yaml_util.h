@@ -81,7 +81,8 @@ inline bool get_bool(const YAML::Node& n, const std::string& k, const std::strin
 inline std::vector<double> get_vec(const YAML::Node& n, const std::string& k,
                                    const std::string& file, const std::string& field, size_t len) {
   const std::string f = key(field, k);
-  if (!n[k]) throw input_error(file, f, "missing (expected a list of " + std::to_string(len) + " numbers)");
+  if (!n[k])
+    throw input_error(file, f, "missing (expected a list of " + std::to_string(len) + " numbers)");
   if (!n[k].IsSequence() || n[k].size() != len)
     throw input_error(file, f, "expected a list of " + std::to_string(len) + " numbers");
   std::vector<double> v;

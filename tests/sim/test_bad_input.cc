@@ -30,32 +30,43 @@ std::string error_of(F&& f) {
   return "";
 }
 
-::testing::AssertionResult mentions(const std::string& msg, const std::string& a, const std::string& b) {
+::testing::AssertionResult mentions(const std::string& msg, const std::string& a,
+                                    const std::string& b) {
   if (msg.empty()) return ::testing::AssertionFailure() << "no vgrasp::Error thrown";
   if (msg.find(a) == std::string::npos || msg.find(b) == std::string::npos)
-    return ::testing::AssertionFailure() << "'" << msg << "' does not name '" << a << "' and '" << b << "'";
+    return ::testing::AssertionFailure()
+           << "'" << msg << "' does not name '" << a << "' and '" << b << "'";
   return ::testing::AssertionSuccess();
 }
 }  // namespace
 
 TEST(BadInput, MissingSceneFile) {
-  EXPECT_TRUE(mentions(error_of([] { load_scene("/nonexistent/scene.yaml"); }), "/nonexistent/scene.yaml", "not found"));
+  EXPECT_TRUE(mentions(error_of([] { load_scene("/nonexistent/scene.yaml"); }),
+                       "/nonexistent/scene.yaml", "not found"));
 }
 
 TEST(BadInput, MissingPoolFile) {
-  EXPECT_TRUE(mentions(error_of([] { load_pool("/nonexistent/pool.yaml"); }), "/nonexistent/pool.yaml", "not found"));
+  EXPECT_TRUE(mentions(error_of([] { load_pool("/nonexistent/pool.yaml"); }),
+                       "/nonexistent/pool.yaml", "not found"));
 }
 
 TEST(BadInput, MalformedYamlAndWrongFields) {
   const fs::path d = tmpdir();
   std::ofstream(d / "broken.yaml") << "name: [unclosed\n";
-  EXPECT_TRUE(mentions(error_of([&] { load_scene((d / "broken.yaml").string()); }), "broken.yaml", "malformed YAML"));
-  std::ofstream(d / "badbg.yaml") << "name: x\nrig: " << kScenes << "rig_fig13.yaml\npool: p.yaml\nbackground: {type: lava}\n";
-  EXPECT_TRUE(mentions(error_of([&] { load_scene((d / "badbg.yaml").string()); }), "background.type", "lava"));
-  std::ofstream(d / "badmass.yaml") << "objects:\n  - {name: a, mass: heavy, parts: [{type: box, size: [0.01, 0.01, 0.01]}]}\n";
-  EXPECT_TRUE(mentions(error_of([&] { load_pool((d / "badmass.yaml").string()); }), "badmass.yaml", "objects[0] (a).mass"));
-  std::ofstream(d / "badtype.yaml") << "objects:\n  - {name: a, mass: 0.01, parts: [{type: torus, size: [0.01]}]}\n";
-  EXPECT_TRUE(mentions(error_of([&] { load_pool((d / "badtype.yaml").string()); }), "parts[0].type", "torus"));
+  EXPECT_TRUE(mentions(error_of([&] { load_scene((d / "broken.yaml").string()); }), "broken.yaml",
+                       "malformed YAML"));
+  std::ofstream(d / "badbg.yaml") << "name: x\nrig: " << kScenes
+                                  << "rig_fig13.yaml\npool: p.yaml\nbackground: {type: lava}\n";
+  EXPECT_TRUE(mentions(error_of([&] { load_scene((d / "badbg.yaml").string()); }),
+                       "background.type", "lava"));
+  std::ofstream(d / "badmass.yaml")
+      << "objects:\n  - {name: a, mass: heavy, parts: [{type: box, size: [0.01, 0.01, 0.01]}]}\n";
+  EXPECT_TRUE(mentions(error_of([&] { load_pool((d / "badmass.yaml").string()); }), "badmass.yaml",
+                       "objects[0] (a).mass"));
+  std::ofstream(d / "badtype.yaml")
+      << "objects:\n  - {name: a, mass: 0.01, parts: [{type: torus, size: [0.01]}]}\n";
+  EXPECT_TRUE(mentions(error_of([&] { load_pool((d / "badtype.yaml").string()); }), "parts[0].type",
+                       "torus"));
 }
 
 TEST(BadInput, UnknownObjectName) {
@@ -63,35 +74,44 @@ TEST(BadInput, UnknownObjectName) {
   const ObjectPool pool = load_pool(cfg.pool_file);
   WorldOptions opt;
   opt.object_names = {"mug", "unicorn"};
-  EXPECT_TRUE(mentions(error_of([&] { World w(cfg, pool, 1, opt); }), "pool.yaml", "unknown object name 'unicorn'"));
+  EXPECT_TRUE(mentions(error_of([&] { World w(cfg, pool, 1, opt); }), "pool.yaml",
+                       "unknown object name 'unicorn'"));
 }
 
 TEST(BadInput, MeshThatAssimpCannotRead) {
   const fs::path d = tmpdir();
   std::ofstream(d / "garbage.stl") << "solid nothing\nthis is not an STL\n";
   std::ofstream(d / "meshpool.yaml") << "objects:\n  - {name: g, mass: 0.01, mesh: garbage.stl}\n";
-  EXPECT_TRUE(mentions(error_of([&] { load_pool((d / "meshpool.yaml").string()); }), "garbage.stl", "mesh"));
+  EXPECT_TRUE(mentions(error_of([&] { load_pool((d / "meshpool.yaml").string()); }), "garbage.stl",
+                       "mesh"));
   std::ofstream(d / "nomesh.yaml") << "objects:\n  - {name: g, mass: 0.01, mesh: missing.obj}\n";
-  EXPECT_TRUE(mentions(error_of([&] { load_pool((d / "nomesh.yaml").string()); }), "missing.obj", "not found"));
+  EXPECT_TRUE(mentions(error_of([&] { load_pool((d / "nomesh.yaml").string()); }), "missing.obj",
+                       "not found"));
 }
 
 TEST(BadInput, MjcfThatMuJoCoRejects) {
   const fs::path d = tmpdir();
   // Rejected by MuJoCo 2.2.2: `range` without `limited` needs autolimits (facts §5.3).
-  std::ofstream(d / "bad_object.xml") << "<mujoco><worldbody><body name=\"bad\"><freejoint/>"
-                                         "<geom type=\"box\" size=\"0.01 0.01 0.01\"/><body><joint range=\"0 1\"/>"
-                                         "<geom type=\"sphere\" size=\"0.01\"/></body></body></worldbody></mujoco>\n";
-  std::ofstream(d / "mjcfpool.yaml") << "objects:\n  - {name: bad, mass: 0.01, mjcf: bad_object.xml}\n";
+  std::ofstream(d / "bad_object.xml")
+      << "<mujoco><worldbody><body name=\"bad\"><freejoint/>"
+         "<geom type=\"box\" size=\"0.01 0.01 0.01\"/><body><joint range=\"0 1\"/>"
+         "<geom type=\"sphere\" size=\"0.01\"/></body></body></worldbody></mujoco>\n";
+  std::ofstream(d / "mjcfpool.yaml")
+      << "objects:\n  - {name: bad, mass: 0.01, mjcf: bad_object.xml}\n";
   const std::string msg = error_of([&] { load_pool((d / "mjcfpool.yaml").string()); });
   EXPECT_TRUE(mentions(msg, "bad_object.xml", "MuJoCo rejected"));
   // A broken arm model is named too.
-  std::ofstream(d / "bad_robot.xml") << "<mujoco><worldbody><body><geom type=\"nonsense\"/></body></worldbody></mujoco>\n";
+  std::ofstream(d / "bad_robot.xml")
+      << "<mujoco><worldbody><body><geom type=\"nonsense\"/></body></worldbody></mujoco>\n";
   std::ofstream(d / "rig.yaml") << "robot: {mjcf: bad_robot.xml, park: [0, 0, 0, 0, 0, 0]}\n"
-                                   "cameras: [{name: c, azimuth: 0, distance: 0.6, z: 0.6, fovy: 1.0, resolution: [64, 48]}]\n";
-  std::ofstream(d / "scene.yaml") << "name: s\nrig: rig.yaml\npool: " << kScenes << "../models/objects/pool.yaml\nbackground: {type: tabletop}\n";
+                                   "cameras: [{name: c, azimuth: 0, distance: 0.6, z: 0.6, fovy: "
+                                   "1.0, resolution: [64, 48]}]\n";
+  std::ofstream(d / "scene.yaml") << "name: s\nrig: rig.yaml\npool: " << kScenes
+                                  << "../models/objects/pool.yaml\nbackground: {type: tabletop}\n";
   const SceneConfig cfg = load_scene((d / "scene.yaml").string());
   const ObjectPool pool = load_pool(cfg.pool_file);
-  EXPECT_TRUE(mentions(error_of([&] { World w(cfg, pool, 1); }), "bad_robot.xml", "MuJoCo rejected"));
+  EXPECT_TRUE(
+      mentions(error_of([&] { World w(cfg, pool, 1); }), "bad_robot.xml", "MuJoCo rejected"));
 }
 
 TEST(BadInput, ImpossibleParameters) {

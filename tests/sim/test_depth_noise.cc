@@ -27,7 +27,11 @@ TEST(DepthNoise, SigmaAtSixtyCentimetresMatchesTheFormulaWithinTwentyPercent) {
   double s = 0, s2 = 0;
   size_t n = 0;
   for (float z : f.depth)
-    if (std::isfinite(z)) { s += z; s2 += double(z) * z; ++n; }
+    if (std::isfinite(z)) {
+      s += z;
+      s2 += double(z) * z;
+      ++n;
+    }
   ASSERT_GT(n, 400000u);
   const double mean = s / n, sd = std::sqrt(s2 / n - mean * mean);
   // By hand: 0.6^2 * 0.08 / (433.0 px * 0.05 m) = 1.33 mm.
@@ -36,7 +40,8 @@ TEST(DepthNoise, SigmaAtSixtyCentimetresMatchesTheFormulaWithinTwentyPercent) {
   EXPECT_NEAR(sd, expected, 0.2 * expected);
   EXPECT_NEAR(mean, 0.6, 0.0002);
   // Every value sits on the 1 mm grid of the 16UC1 stream.
-  for (size_t i = 0; i < 1000; ++i) EXPECT_NEAR(f.depth[i] * 1000.0, std::round(f.depth[i] * 1000.0), 1e-3);
+  for (size_t i = 0; i < 1000; ++i)
+    EXPECT_NEAR(f.depth[i] * 1000.0, std::round(f.depth[i] * 1000.0), 1e-3);
 }
 
 TEST(DepthNoise, NoiseGrowsWithDistanceSquared) {
@@ -47,7 +52,10 @@ TEST(DepthNoise, NoiseGrowsWithDistanceSquared) {
     Frame f = flat(z);
     apply_depth_noise(f, p, 3, 0);
     double s = 0, s2 = 0;
-    for (float v : f.depth) { s += v; s2 += double(v) * v; }
+    for (float v : f.depth) {
+      s += v;
+      s2 += double(v) * v;
+    }
     const double n = f.depth.size(), m = s / n;
     return std::sqrt(s2 / n - m * m);
   };
@@ -61,7 +69,7 @@ TEST(DepthNoise, DiscontinuitiesHolesAndRangeInvalidatePixels) {
   Frame f = flat(0.6);
   for (int v = 0; v < 480; ++v)
     for (int u = 424; u < 848; ++u) f.depth[v * 848 + u] = 0.8f;  // a 20 cm step at u = 424
-  f.depth[0] = 0.1f;                                               // closer than min_depth
+  f.depth[0] = 0.1f;                                              // closer than min_depth
   apply_depth_noise(f, p, 1, 0);
   for (int v = 1; v < 480; ++v) {
     EXPECT_TRUE(std::isnan(f.depth[v * 848 + 423]));

@@ -28,7 +28,8 @@ bool interior(const Frame& ray, int u, int v) {
   for (int dv = -2; dv <= 2; ++dv)
     for (int du = -2; du <= 2; ++du) {
       const float z = ray.at(u + du, v + dv);
-      if (!std::isfinite(z) || std::fabs(z - z0) > 0.01f || ray.object_id[(v + dv) * W + u + du] != id0)
+      if (!std::isfinite(z) || std::fabs(z - z0) > 0.01f ||
+          ray.object_id[(v + dv) * W + u + du] != id0)
         return false;
     }
   return true;
@@ -106,24 +107,28 @@ TEST_F(Render, SegmentationIdsMatchTheObjectsTheRaysHit) {
       seen_ray += ray.object_id[i] == o.id;
       seen_gl += gl.object_id[i] == o.id;
     }
-    if (seen_ray > 20) EXPECT_NEAR(double(seen_gl), double(seen_ray), 0.1 * seen_ray + 10) << o.name;
+    if (seen_ray > 20)
+      EXPECT_NEAR(double(seen_gl), double(seen_ray), 0.1 * seen_ray + 10) << o.name;
   }
 }
 
 TEST_F(Render, IntrinsicsAndPoseMatchTheRigOfFigure13) {
   const Frame f = renderer_->render(cfg_->cameras[0], false);
   // camera 1: azimuth +60°, 0.6 m from O_f, 0.6 m high, looking at O_f.
-  EXPECT_TRUE(f.T_world_cam.translation().isApprox(Eigen::Vector3d(0.3, 0.6 * std::sin(M_PI / 3), 0.6), 1e-6));
+  EXPECT_TRUE(f.T_world_cam.translation().isApprox(
+      Eigen::Vector3d(0.3, 0.6 * std::sin(M_PI / 3), 0.6), 1e-6));
   const Eigen::Vector3d z = f.T_world_cam.linear().col(2);
   EXPECT_TRUE(z.isApprox(-f.T_world_cam.translation().normalized(), 1e-6));
   EXPECT_NEAR(f.K.fx, 240.0 / std::tan(29.0 * M_PI / 180.0), 1e-6);
   EXPECT_EQ(f.K.width, 848);
   // The centre pixel's depth, cast through mj_ray independently, equals the rendered one.
   const Eigen::Vector3d o = f.T_world_cam.translation();
-  const Eigen::Vector3d w = f.T_world_cam.linear() * Eigen::Vector3d((423 - f.K.cx) / f.K.fx, (239 - f.K.cy) / f.K.fy, 1);
+  const Eigen::Vector3d w =
+      f.T_world_cam.linear() * Eigen::Vector3d((423 - f.K.cx) / f.K.fx, (239 - f.K.cy) / f.K.fy, 1);
   const mjtByte groups[6] = {1, 1, 1, 0, 0, 0};
   int geom = -1;
-  const double z_ray = mj_ray(world_->model(), world_->data(), o.data(), w.data(), groups, 1, -1, &geom);
+  const double z_ray =
+      mj_ray(world_->model(), world_->data(), o.data(), w.data(), groups, 1, -1, &geom);
   EXPECT_NEAR(f.at(423, 239), z_ray, 0.001);
 }
 

@@ -19,11 +19,16 @@ namespace {
 
 const std::string kRobot = std::string(VGRASP_SOURCE_DIR) + "/models/mico2_kg2/mico2_kg2.xml";
 
-struct ModelDel { void operator()(mjModel* m) const { mj_deleteModel(m); } };
-struct DataDel { void operator()(mjData* d) const { mj_deleteData(d); } };
+struct ModelDel {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDel {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
 
 Matrix4d dh(double a, double d, double alpha, double theta) {
-  const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(alpha), sa = std::sin(alpha);
+  const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(alpha),
+               sa = std::sin(alpha);
   Matrix4d T;
   T << ct, -st * ca, st * sa, a * ct, st, ct * ca, -ct * sa, a * st, 0, sa, ca, d, 0, 0, 0, 1;
   return T;
@@ -36,7 +41,8 @@ Matrix4d kinova_fk(const double q[6]) {
   const double a[6] = {0, D2, 0, 0, 0, 0};
   const double d[6] = {D1, 0, -e2, -(D3 + k * D4), -k * (D4 + D5), -(k * D5 + D6)};
   const double al[6] = {M_PI / 2, M_PI, M_PI / 2, M_PI / 3, M_PI / 3, M_PI};
-  const double th[6] = {-q[0], q[1] - M_PI / 2, q[2] + M_PI / 2, q[3], q[4] - M_PI, q[5] + M_PI / 2};
+  const double th[6] = {-q[0], q[1] - M_PI / 2, q[2] + M_PI / 2,
+                        q[3],  q[4] - M_PI,     q[5] + M_PI / 2};
   Matrix4d T = Matrix4d::Identity();
   for (int i = 0; i < 6; ++i) T = T * dh(a[i], d[i], al[i], th[i]);
   return T;
@@ -116,7 +122,8 @@ TEST(RobotModel, TcpSitsBetweenTheFingerPadsWhenTheyAreParallel) {
   const int tcp = mj_name2id(r.m.get(), mjOBJ_SITE, "tcp");
   const int p1 = mj_name2id(r.m.get(), mjOBJ_GEOM, "finger_1_pad");
   const int p2 = mj_name2id(r.m.get(), mjOBJ_GEOM, "finger_2_pad");
-  const Eigen::Vector3d t(r.d->site_xpos + 3 * tcp), a(r.d->geom_xpos + 3 * p1), b(r.d->geom_xpos + 3 * p2);
+  const Eigen::Vector3d t(r.d->site_xpos + 3 * tcp), a(r.d->geom_xpos + 3 * p1),
+      b(r.d->geom_xpos + 3 * p2);
   const Eigen::Vector3d mid = 0.5 * (a + b);
   EXPECT_LT((t - mid).norm(), 0.01);
   EXPECT_GT((a - b).norm(), 0.04);  // open enough for the pool's objects

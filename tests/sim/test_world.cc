@@ -66,7 +66,8 @@ TEST_P(Settling, EveryObjectRestsInsideTheFieldWithoutInterpenetration) {
   const mjData* d = w.data();
   for (int i = 0; i < d->ncon; ++i) {
     const int a = w.object_of_geom(d->contact[i].geom1), b = w.object_of_geom(d->contact[i].geom2);
-    if (a > 0 && b > 0 && a != b) EXPECT_GT(d->contact[i].dist, -0.002) << "objects " << a << ", " << b;
+    if (a > 0 && b > 0 && a != b)
+      EXPECT_GT(d->contact[i].dist, -0.002) << "objects " << a << ", " << b;
   }
   EXPECT_LT(w.max_object_penetration(), 0.002);
 }
@@ -102,12 +103,14 @@ TEST(World, UserMeshAndMjcfObjectsJoinARound) {
   std::ofstream(dir / "puck.xml") << "<mujoco><worldbody><body name=\"puck\"><freejoint/>"
                                      "<geom type=\"cylinder\" size=\"0.02 0.01\" mass=\"0.02\"/>"
                                      "</body></worldbody></mujoco>\n";
-  std::ofstream(dir / "pool.yaml") << "objects:\n"
-                                      "  - {name: brick, mass: 0.03, mesh: brick.obj, scale: 0.001}\n"
-                                      "  - {name: puck, mass: 0.02, mjcf: puck.xml}\n";
+  std::ofstream(dir / "pool.yaml")
+      << "objects:\n"
+         "  - {name: brick, mass: 0.03, mesh: brick.obj, scale: 0.001}\n"
+         "  - {name: puck, mass: 0.02, mjcf: puck.xml}\n";
   const ObjectPool pool = load_pool((dir / "pool.yaml").string());
   ASSERT_EQ(pool.objects.size(), 2u);
-  EXPECT_NEAR(pool.objects[0].bounding_radius(), std::sqrt(0.02 * 0.02 + 0.015 * 0.015 + 0.01 * 0.01), 1e-6);
+  EXPECT_NEAR(pool.objects[0].bounding_radius(),
+              std::sqrt(0.02 * 0.02 + 0.015 * 0.015 + 0.01 * 0.01), 1e-6);
   SceneConfig cfg = load_scene(kScenes + "tabletop.yaml");
   cfg.objects_per_round = 2;
   World w(cfg, pool, 1);
@@ -118,7 +121,9 @@ TEST(World, UserMeshAndMjcfObjectsJoinARound) {
   for (const auto& o : w.objects()) EXPECT_TRUE(w.object_in_field(o)) << o.name;
   // The brick lies on one of its faces: its centre is 10, 15 or 20 mm above the table.
   const double z = w.object_pose(brick).translation().z();
-  EXPECT_TRUE(std::abs(z - 0.010) < 0.002 || std::abs(z - 0.015) < 0.002 || std::abs(z - 0.020) < 0.002) << z;
+  EXPECT_TRUE(std::abs(z - 0.010) < 0.002 || std::abs(z - 0.015) < 0.002 ||
+              std::abs(z - 0.020) < 0.002)
+      << z;
 }
 
 TEST(World, PoolHasThirtyFourLightObjects) {

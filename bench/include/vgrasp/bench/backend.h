@@ -1,6 +1,6 @@
-// The Backend interface (DESIGN.md §1): the one door through which an experiment sees the world and,
-// later, acts on it. The simulated world (sim/) and the real robot (hardware/) both implement it;
-// the bench cannot tell them apart except by name().
+// The Backend interface (DESIGN.md §1): the one door through which an experiment sees the world
+// and, later, acts on it. The simulated world (sim/) and the real robot (hardware/) both implement
+// it; the bench cannot tell them apart except by name().
 #pragma once
 
 #include <string>

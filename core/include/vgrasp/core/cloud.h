@@ -1,6 +1,6 @@
-// Step I of the paper (Fig. 3): frames from one or more cameras become one cloud in the world frame.
-// Each point remembers the camera and pixel it came from, so later steps (point types, v-cloud)
-// can go back to the image neighbourhood.
+// Step I of the paper (Fig. 3): frames from one or more cameras become one cloud in the world
+// frame. Each point remembers the camera and pixel it came from, so later steps (point types,
+// v-cloud) can go back to the image neighbourhood.
 #pragma once
 
 #include <Eigen/Core>

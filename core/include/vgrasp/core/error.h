@@ -13,7 +13,8 @@ class Error : public std::runtime_error {
 };
 
 // "FILE: FIELD: what was expected" — the shape of every input error.
-inline Error input_error(const std::string& file, const std::string& field, const std::string& what) {
+inline Error input_error(const std::string& file, const std::string& field,
+                         const std::string& what) {
   std::string msg = file;
   if (!field.empty()) msg += ": " + field;
   msg += ": " + what;

@@ -19,14 +19,14 @@ struct Intrinsics {
 };
 
 struct Frame {
-  std::string camera;                 // camera name, e.g. "camera1"
+  std::string camera;  // camera name, e.g. "camera1"
   Intrinsics K;
   Eigen::Isometry3d T_world_cam = Eigen::Isometry3d::Identity();
-  std::vector<float> depth;           // metres, NaN invalid, size width*height
+  std::vector<float> depth;  // metres, NaN invalid, size width*height
   // Ground truth, simulation only: 0 = background (table, blocks, robot, box), k >= 1 = the k-th
   // placed object of the round. Empty when unknown (real cameras).
   std::vector<int32_t> object_id;
-  double stamp = 0.0;                 // seconds (simulation time or ROS time)
+  double stamp = 0.0;  // seconds (simulation time or ROS time)
 
   float at(int u, int v) const { return depth[static_cast<size_t>(v) * K.width + u]; }
   size_t valid_count() const;

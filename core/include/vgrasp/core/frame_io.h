@@ -15,7 +15,8 @@ void write_depth_png_mm(const std::string& path, const Frame& f);
 // Depth mapped to a colour ramp between near and far (m); invalid pixels black.
 void write_depth_colour_png(const std::string& path, const Frame& f, double near, double far);
 // Object ids as distinct colours (background black); also the raw ids as 16-bit PNG if raw_path.
-void write_segmentation_png(const std::string& path, const Frame& f, const std::string& raw_path = "");
+void write_segmentation_png(const std::string& path, const Frame& f,
+                            const std::string& raw_path = "");
 void write_camera_json(const std::string& path, const Frame& f);
 void write_rgb_png(const std::string& path, int width, int height, const std::vector<uint8_t>& rgb);
 

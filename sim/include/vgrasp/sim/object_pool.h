@@ -27,13 +27,13 @@ struct MeshData {
 
 struct ObjectSpec {
   std::string name;
-  double mass = 0.03;                         // kg
-  double friction = 0.8;                      // sliding coefficient
+  double mass = 0.03;     // kg
+  double friction = 0.8;  // sliding coefficient
   std::array<float, 4> rgba{0.8f, 0.5f, 0.2f, 1.f};
-  std::vector<Primitive> parts;               // primitive objects
-  MeshData mesh;                              // mesh objects (collision = its convex hull)
-  std::string mjcf_file;                      // MJCF objects: absolute path of the file
-  std::string source;                         // "pool.yaml: objects[3]" for error messages
+  std::vector<Primitive> parts;  // primitive objects
+  MeshData mesh;                 // mesh objects (collision = its convex hull)
+  std::string mjcf_file;         // MJCF objects: absolute path of the file
+  std::string source;            // "pool.yaml: objects[3]" for error messages
 
   enum class Kind { Primitives, Mesh, Mjcf };
   Kind kind() const {

@@ -44,7 +44,8 @@ struct WorldOptions {
 
 class World {
  public:
-  World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed, const WorldOptions& opt = {});
+  World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed,
+        const WorldOptions& opt = {});
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
