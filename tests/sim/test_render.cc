@@ -150,3 +150,21 @@ TEST_F(Render, ObservationsAreDeterministicPerSeed) {
   for (const auto& p : c.points) mean += p.z();
   EXPECT_NEAR(mean / c.size(), 0.0, 0.001);
 }
+
+TEST(RenderSeeds, SameSeedGivesIdenticalDepthImagesAcrossWorldBuilds) {
+  const SceneConfig cfg = load_scene(kScenes + "steps.yaml");
+  const ObjectPool pool = load_pool(cfg.pool_file);
+  EglContext egl;
+  auto depth_of = [&](uint64_t seed) {
+    World w(cfg, pool, seed);
+    SimBackend b(w, egl);
+    return b.observe().frames;  // noisy frames, as a detector sees them
+  };
+  const auto a = depth_of(31), b = depth_of(31), c = depth_of(32);
+  ASSERT_EQ(a.size(), 2u);
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(0, std::memcmp(a[i].depth.data(), b[i].depth.data(), a[i].depth.size() * sizeof(float)));
+    EXPECT_EQ(a[i].object_id, b[i].object_id);
+    EXPECT_NE(0, std::memcmp(a[i].depth.data(), c[i].depth.data(), a[i].depth.size() * sizeof(float)));
+  }
+}
