@@ -17,7 +17,8 @@ void write_pcd(const std::string& path, const Cloud& cloud) {
   int rc = -1;
   try {
     // PCL refuses to write an empty binary cloud; an empty ASCII PCD is still a valid file.
-    rc = cloud.size() == 0 ? pcl::io::savePCDFileASCII(tmp, pc) : pcl::io::savePCDFileBinary(tmp, pc);
+    rc = cloud.size() == 0 ? pcl::io::savePCDFileASCII(tmp, pc)
+                           : pcl::io::savePCDFileBinary(tmp, pc);
   } catch (const std::exception&) {
     rc = -1;
   }

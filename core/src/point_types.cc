@@ -8,29 +8,47 @@ namespace vgrasp {
 
 std::string_view name(PointType t) {
   switch (t) {
-    case PointType::Surface: return "surface";
-    case PointType::LeftEdge: return "left edge";
-    case PointType::RightEdge: return "right edge";
-    case PointType::UpEdge: return "up edge";
-    case PointType::DownEdge: return "down edge";
-    case PointType::VerticalSpine: return "vertical-spine edge";
-    case PointType::HorizontalSpine: return "horizontal-spine edge";
-    case PointType::LeftUpCorner: return "left-up corner";
-    case PointType::LeftDownCorner: return "left-down corner";
-    case PointType::RightUpCorner: return "right-up corner";
-    case PointType::RightDownCorner: return "right-down corner";
-    case PointType::UpTip: return "up tip";
-    case PointType::DownTip: return "down tip";
-    case PointType::LeftTip: return "left tip";
-    case PointType::RightTip: return "right tip";
-    case PointType::Noise: return "noise";
-    case PointType::Invalid: return "invalid";
+    case PointType::Surface:
+      return "surface";
+    case PointType::LeftEdge:
+      return "left edge";
+    case PointType::RightEdge:
+      return "right edge";
+    case PointType::UpEdge:
+      return "up edge";
+    case PointType::DownEdge:
+      return "down edge";
+    case PointType::VerticalSpine:
+      return "vertical-spine edge";
+    case PointType::HorizontalSpine:
+      return "horizontal-spine edge";
+    case PointType::LeftUpCorner:
+      return "left-up corner";
+    case PointType::LeftDownCorner:
+      return "left-down corner";
+    case PointType::RightUpCorner:
+      return "right-up corner";
+    case PointType::RightDownCorner:
+      return "right-down corner";
+    case PointType::UpTip:
+      return "up tip";
+    case PointType::DownTip:
+      return "down tip";
+    case PointType::LeftTip:
+      return "left tip";
+    case PointType::RightTip:
+      return "right tip";
+    case PointType::Noise:
+      return "noise";
+    case PointType::Invalid:
+      return "invalid";
   }
   return "invalid";
 }
 
 std::vector<PointType> classify_points(const Frame& f, double d) {
-  if (!(d > 0.0) || !std::isfinite(d)) throw Error("point types: depth threshold d must be positive");
+  if (!(d > 0.0) || !std::isfinite(d))
+    throw Error("point types: depth threshold d must be positive");
   const int W = f.K.width, H = f.K.height;
   std::vector<PointType> out(f.depth.size(), PointType::Invalid);
   const float df = static_cast<float>(d);

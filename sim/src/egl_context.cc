@@ -90,6 +90,7 @@ EglContext::~EglContext() {
   eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   if (context_) eglDestroyContext(dpy, static_cast<EGLContext>(context_));
   eglTerminate(dpy);
+  eglReleaseThread();  // frees the thread's EGL state, which libEGL would otherwise keep
 }
 
 void EglContext::make_current() const {

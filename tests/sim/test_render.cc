@@ -163,8 +163,10 @@ TEST(RenderSeeds, SameSeedGivesIdenticalDepthImagesAcrossWorldBuilds) {
   const auto a = depth_of(31), b = depth_of(31), c = depth_of(32);
   ASSERT_EQ(a.size(), 2u);
   for (size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(0, std::memcmp(a[i].depth.data(), b[i].depth.data(), a[i].depth.size() * sizeof(float)));
+    EXPECT_EQ(0,
+              std::memcmp(a[i].depth.data(), b[i].depth.data(), a[i].depth.size() * sizeof(float)));
     EXPECT_EQ(a[i].object_id, b[i].object_id);
-    EXPECT_NE(0, std::memcmp(a[i].depth.data(), c[i].depth.data(), a[i].depth.size() * sizeof(float)));
+    EXPECT_NE(0,
+              std::memcmp(a[i].depth.data(), c[i].depth.data(), a[i].depth.size() * sizeof(float)));
   }
 }

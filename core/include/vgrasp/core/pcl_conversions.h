@@ -12,7 +12,8 @@ namespace vgrasp {
 inline pcl::PointCloud<pcl::PointXYZ>::Ptr to_pcl(const Cloud& c) {
   auto pc = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   pc->resize(c.size());
-  for (size_t i = 0; i < c.size(); ++i) (*pc)[i] = pcl::PointXYZ(c.points[i].x(), c.points[i].y(), c.points[i].z());
+  for (size_t i = 0; i < c.size(); ++i)
+    (*pc)[i] = pcl::PointXYZ(c.points[i].x(), c.points[i].y(), c.points[i].z());
   pc->width = static_cast<uint32_t>(c.size());
   pc->height = 1;
   pc->is_dense = true;

@@ -19,7 +19,8 @@ namespace vgrasp {
 // up = v-1 (Y-), down = v+1 (Y+).
 enum Open : uint8_t { kLeft = 1, kRight = 2, kUp = 4, kDown = 8 };
 
-// The 16 types of Table 1, valued by their open-direction bits. kInvalid marks pixels with no depth.
+// The 16 types of Table 1, valued by their open-direction bits. kInvalid marks pixels with no
+// depth.
 enum class PointType : uint8_t {
   Surface = 0,
   LeftEdge = kLeft,

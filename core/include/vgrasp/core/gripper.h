@@ -1,0 +1,31 @@
+// The gripper as every step of the method sees it: one struct shared by candidate generation, the
+// key-point and visibility filters, the grasp images and the simulation. The KG-2 is modelled, as
+// GPD models any two-finger hand, by two finger boxes closing towards each other in the hand's
+// closing plane.
+//
+// Hand frame (GPD's convention): x = approach (from the palm towards the object), y = closing
+// direction (binormal: finger 1 at -y, finger 2 at +y), z = the hand axis normal to the closing
+// plane. The origin is the palm centre ("bottom"); the fingertips are at x = depth.
+#pragma once
+
+#include <cmath>
+
+namespace vgrasp {
+
+struct GripperGeometry {
+  // KG-2 values (models/mico2_kg2/README.md, facts §1.2, §1.5):
+  double finger_width = 0.012;  // m, finger thickness along y (our phalanx box: 12 mm)
+  double max_aperture = 0.085;  // m, widest object between the pads; GPD's max_aperture and
+                                // the pads' separation with the fingers parallel (~62 mm axes
+                                // + splay), capped as Morrison et al. cap the KG-2 (facts §1.5)
+  double depth = 0.06;          // m, usable finger length from palm to tip along x
+  double height = 0.018;        // m, finger extent along z (our pad: 18 mm)
+  double init_bite = 0.01;      // m, how far the fingertips start past the sampled point (GPD)
+  // Outer width of the open hand: aperture plus both fingers.
+  double outer_diameter() const { return max_aperture + 2.0 * finger_width; }
+  // Radius of a sphere that covers the open hand about its closing-region centre — the paper's
+  // rule for the v-cloud thickness l (§2.4): half the diagonal of the hand's footprint.
+  double covering_radius() const { return 0.5 * std::hypot(outer_diameter(), depth); }
+};
+
+}  // namespace vgrasp

@@ -1,0 +1,75 @@
+// Paper step III (Fig. 3, §2.1): the cloud and the v-cloud mapped into one OctoMap at resolution r.
+// Cloud points are inserted as occupied (a "hit"), v-cloud points as free (a "miss"), and every
+// voxel fuses the frames of all cameras with OctoMap's probabilistic (log-odds) update. Voxels with
+// p > 0.5 form the mapped cloud (III.a), p < 0.5 the mapped v-cloud (III.b); voxels no camera
+// touched stay unknown and are in neither.
+//
+// Within one frame each voxel is counted once (keys are deduplicated first: the cost then scales
+// with unique voxels, dependency-measurements §4), and a voxel that holds a cloud point of that
+// frame is not also counted free by the same frame.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vgrasp/core/cloud.h"
+#include "vgrasp/core/frame.h"
+#include "vgrasp/core/point_types.h"
+#include "vgrasp/core/vcloud.h"
+
+namespace vgrasp {
+
+struct MapParams {
+  double resolution = 0.003;  // m; the v-cloud resolution r (paper §2.4, step III "resolution r")
+  // OctoMap's default sensor model (Hornung et al. 2013, the paper's ref. [17]).
+  double prob_hit = 0.7;
+  double prob_miss = 0.4;
+  double clamp_min = 0.1192;
+  double clamp_max = 0.971;
+};
+
+struct FrameInsertStats {
+  size_t cloud_points = 0;     // valid pixels inside the workspace (noise pixels excluded)
+  size_t vcloud_points = 0;    // pattern points generated (with repeats)
+  size_t occupied_voxels = 0;  // unique voxels hit by this frame
+  size_t free_voxels = 0;      // unique voxels the frame's v-cloud marks free
+};
+
+class OccupancyMap {
+ public:
+  // `ws` bounds the map (the workspace crop of step I); it must be finite.
+  OccupancyMap(const MapParams& p, const Workspace& ws);
+  ~OccupancyMap();
+  OccupancyMap(const OccupancyMap&) = delete;
+  OccupancyMap& operator=(const OccupancyMap&) = delete;
+
+  // Steps II + III for one frame: types its pixels, generates its v-cloud, updates the map.
+  FrameInsertStats insert_frame(const Frame& f, const Patterns& patterns, double depth_threshold);
+  // The same update from explicit point lists (world frame), as one frame.
+  void insert(const std::vector<Eigen::Vector3f>& occupied,
+              const std::vector<Eigen::Vector3f>& free);
+
+  enum class State : uint8_t { Unknown, Occupied, Free };
+  State state(const Eigen::Vector3f& p) const;
+  double probability(const Eigen::Vector3f& p) const;  // NaN where unknown
+  Cloud mapped_cloud() const;                          // voxel centres, p > 0.5
+  Cloud mapped_vcloud() const;                         // voxel centres, p < 0.5
+  size_t leaf_count() const;
+  double resolution() const;
+  const Workspace& workspace() const;
+
+  void write_bt(const std::string& path) const;  // OctoMap binary (.bt), written atomically
+
+  // For comparison only (the paper's 1.2 s, §2.2): the same frame inserted the classic way, with
+  // OctoMap's ray casting from the camera origin to every cloud point (insertPointCloud).
+  static double ray_insert_seconds(const Frame& f, const Workspace& ws, double resolution);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vgrasp

@@ -1,0 +1,40 @@
+// Inline part of vcloud.h (the per-point loop, kept in the header so the visitor inlines).
+#pragma once
+
+#include <cmath>
+
+namespace vgrasp {
+
+inline Eigen::Matrix3f point_frame(const Eigen::Vector3f& p_cam) {
+  const Eigen::Vector3f z = p_cam.normalized();
+  Eigen::Vector3f x = Eigen::Vector3f::UnitX() - z.x() * z;  // camera x with its ray part removed
+  x.normalize();
+  Eigen::Matrix3f R;
+  R.col(0) = x;
+  R.col(1) = z.cross(x);
+  R.col(2) = z;
+  return R;
+}
+
+template <typename Visit>
+void for_each_vcloud_point(const Frame& f, const std::vector<PointType>& types,
+                           const Patterns& pats, const Workspace& ws, Visit&& visit) {
+  const auto& K = f.K;
+  const Eigen::Matrix3f R_wc = f.T_world_cam.linear().cast<float>();
+  const Eigen::Vector3f t_wc = f.T_world_cam.translation().cast<float>();
+  for (int v = 0; v < K.height; ++v)
+    for (int u = 0; u < K.width; ++u) {
+      const size_t i = static_cast<size_t>(v) * K.width + u;
+      const PointType t = types[i];
+      if (t == PointType::Invalid || t == PointType::Noise) continue;
+      const float z = f.depth[i];
+      const Eigen::Vector3f pc(static_cast<float>((u - K.cx) / K.fx) * z,
+                               static_cast<float>((v - K.cy) / K.fy) * z, z);
+      const Eigen::Vector3f pw = R_wc * pc + t_wc;
+      if (!ws.contains(pw)) continue;
+      const Eigen::Matrix3f R = R_wc * point_frame(pc);  // Σ_i in the world
+      for (const auto& q : pats[t]) visit(Eigen::Vector3f(pw + R * q));
+    }
+}
+
+}  // namespace vgrasp
