@@ -10,7 +10,7 @@ add_library(vgrasp_core
   src/completeness.cc
 )
 target_include_directories(vgrasp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vgrasp_core PUBLIC Eigen3::Eigen PRIVATE octomap octomath nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(vgrasp_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE octomap octomath nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
 
 # PCL lives in its own small library so its heavy headers reach only these translation units.
 add_library(vgrasp_core_pcl src/pcd_io.cc)

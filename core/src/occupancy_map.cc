@@ -2,11 +2,11 @@
 
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <limits>
-#include <unordered_set>
 
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/error.h"
@@ -15,34 +15,23 @@ namespace vgrasp {
 
 namespace {
 
-// A set of voxel indices inside a bounded box: a dense bitmap (a 0.5 m cube at 3 mm is 4.6M
-// voxels, 0.6 MB), so deduplicating millions of pattern points costs a bit test each.
-class VoxelSet {
- public:
-  VoxelSet(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi)
-      : lo_(lo), n_((hi - lo).array() + 1) {
-    bits_.assign((static_cast<size_t>(n_.x()) * n_.y() * n_.z() + 63) / 64, 0);
-  }
-  // Returns true if newly inserted; false if present or outside the box.
-  bool insert(const Eigen::Vector3i& k) {
-    const Eigen::Vector3i q = k - lo_;
-    if ((q.array() < 0).any() || (q.array() >= n_.array()).any()) return false;
-    const size_t i = (static_cast<size_t>(q.z()) * n_.y() + q.y()) * n_.x() + q.x();
-    const uint64_t m = uint64_t(1) << (i & 63);
-    if (bits_[i >> 6] & m) return false;
-    bits_[i >> 6] |= m;
-    return true;
-  }
-  bool contains(const Eigen::Vector3i& k) const {
-    const Eigen::Vector3i q = k - lo_;
-    if ((q.array() < 0).any() || (q.array() >= n_.array()).any()) return false;
-    const size_t i = (static_cast<size_t>(q.z()) * n_.y() + q.y()) * n_.x() + q.x();
-    return bits_[i >> 6] >> (i & 63) & 1;
-  }
+constexpr int kKeyOffset = 32768;  // OctoMap's tree_max_val at its 16-level depth
 
- private:
-  Eigen::Vector3i lo_, n_;
-  std::vector<uint64_t> bits_;
+// OcTree with a single-descent update: OctoMap's public updateNode() first searches the key to
+// skip updates already at a clamping bound, then descends again; updateNodeRecurs() clamps the
+// same way, so calling it directly builds the identical tree in one descent.
+class FusionTree : public octomap::OcTree {
+ public:
+  using octomap::OcTree::OcTree;
+  void update(const octomap::OcTreeKey& k, float log_odds) {
+    bool created = false;
+    if (!root) {
+      root = new octomap::OcTreeNode();
+      ++tree_size;
+      created = true;
+    }
+    updateNodeRecurs(root, created, k, 0, log_odds, true);
+  }
 };
 
 }  // namespace
@@ -50,49 +39,127 @@ class VoxelSet {
 struct OccupancyMap::Impl {
   MapParams p;
   Workspace ws;
-  octomap::OcTree tree;
   double inv;
-  Eigen::Vector3i lo, hi;
-  std::vector<Eigen::Vector3i> occ, fre;  // per-frame scratch, reused
+  Eigen::Vector3i lo, n;  // grid origin (absolute voxel index) and size
+  float hit, miss, lmin, lmax;
+  // DenseGrid fusion: log-odds per voxel, NaN = never observed.
+  std::vector<float> logodds;
+  // OcTreeNodes fusion: the classic per-node OctoMap update.
+  std::unique_ptr<FusionTree> tree;
+  // Per-frame scratch: which voxels this frame hits / marks free (bitmaps over the grid).
+  std::vector<uint64_t> occ_bits, free_bits;
 
-  Impl(const MapParams& mp, const Workspace& w)
-      : p(mp), ws(w), tree(mp.resolution), inv(1.0 / mp.resolution) {
-    tree.setProbHit(p.prob_hit);
-    tree.setProbMiss(p.prob_miss);
-    tree.setClampingThresMin(p.clamp_min);
-    tree.setClampingThresMax(p.clamp_max);
+  Impl(const MapParams& mp, const Workspace& w) : p(mp), ws(w), inv(1.0 / mp.resolution) {
     lo = index(w.min.cast<float>());
-    hi = index(w.max.cast<float>());
+    n = index(w.max.cast<float>()) - lo + Eigen::Vector3i::Ones();
+    auto logit = [](double q) { return static_cast<float>(std::log(q / (1.0 - q))); };
+    hit = logit(p.prob_hit);
+    miss = logit(p.prob_miss);
+    lmin = logit(p.clamp_min);
+    lmax = logit(p.clamp_max);
+    const size_t cells = size();
+    if (p.fusion == MapParams::Fusion::DenseGrid)
+      logodds.assign(cells, std::numeric_limits<float>::quiet_NaN());
+    else {
+      tree = std::make_unique<FusionTree>(p.resolution);
+      configure(*tree);
+    }
+    occ_bits.assign((cells + 63) / 64, 0);
+    free_bits.assign((cells + 63) / 64, 0);
+  }
+  size_t size() const { return static_cast<size_t>(n.x()) * n.y() * n.z(); }
+  void configure(octomap::OcTree& t) const {
+    t.setProbHit(p.prob_hit);
+    t.setProbMiss(p.prob_miss);
+    t.setClampingThresMin(p.clamp_min);
+    t.setClampingThresMax(p.clamp_max);
   }
   // Same rounding as OctoMap's coordToKey (floor(x / res)), without its +2^15 offset.
   Eigen::Vector3i index(const Eigen::Vector3f& x) const {
     return {static_cast<int>(std::floor(x.x() * inv)), static_cast<int>(std::floor(x.y() * inv)),
             static_cast<int>(std::floor(x.z() * inv))};
   }
+  // Linear grid cell of an absolute index, or -1 outside.
+  long cell(const Eigen::Vector3i& k) const {
+    const Eigen::Vector3i q = k - lo;
+    if ((q.array() < 0).any() || (q.array() >= n.array()).any()) return -1;
+    return (static_cast<long>(q.z()) * n.y() + q.y()) * n.x() + q.x();
+  }
+  Eigen::Vector3i index_of_cell(size_t c) const {
+    return lo + Eigen::Vector3i(static_cast<int>(c % n.x()), static_cast<int>(c / n.x() % n.y()),
+                                static_cast<int>(c / (static_cast<size_t>(n.x()) * n.y())));
+  }
   octomap::OcTreeKey key(const Eigen::Vector3i& i) const {
-    const int off = 32768;  // OctoMap's tree_max_val at depth 16
-    return octomap::OcTreeKey(static_cast<uint16_t>(i.x() + off),
-                              static_cast<uint16_t>(i.y() + off),
-                              static_cast<uint16_t>(i.z() + off));
+    return octomap::OcTreeKey(static_cast<uint16_t>(i.x() + kKeyOffset),
+                              static_cast<uint16_t>(i.y() + kKeyOffset),
+                              static_cast<uint16_t>(i.z() + kKeyOffset));
   }
-  void commit() {
-    for (const auto& k : occ) tree.updateNode(key(k), true, true);
-    for (const auto& k : fre) tree.updateNode(key(k), false, true);
-    tree.updateInnerOccupancy();
+  static void set(std::vector<uint64_t>& bits, long c) {
+    if (c >= 0) bits[c >> 6] |= uint64_t(1) << (c & 63);
   }
-  Cloud leaves(bool occupied) const {
-    Cloud c;
-    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-      // The paper's split (step III): 0.5 < p <= 1 mapped cloud, 0 <= p < 0.5 mapped v-cloud;
-      // exactly 0.5 (OctoMap would call it occupied) is neither.
-      const double pr = it->getOccupancy();
-      if (occupied ? !(pr > 0.5) : !(pr < 0.5)) continue;
-      const auto q = it.getCoordinate();
-      c.points.emplace_back(q.x(), q.y(), q.z());
-      c.camera.push_back(0);
-      c.pixel.push_back(0);
+  float log_odds(long c, const Eigen::Vector3i& k) const {
+    if (c < 0) return std::numeric_limits<float>::quiet_NaN();
+    if (tree) {
+      const octomap::OcTreeNode* node = tree->search(key(k));
+      return node ? node->getLogOdds() : std::numeric_limits<float>::quiet_NaN();
     }
-    return c;
+    return logodds[c];
+  }
+
+  // Applies the frame held in occ_bits / free_bits: every voxel the frame hits gets one hit,
+  // every other voxel of its v-cloud one miss, then the scratch is cleared.
+  void commit(FrameInsertStats* st) {
+    size_t n_occ = 0, n_free = 0;
+    auto apply = [&](size_t c, float delta) {
+      if (tree) {
+        tree->update(key(index_of_cell(c)), delta);
+      } else {
+        float& L = logodds[c];
+        // OctoMap's updateNodeLogOdds: a new node starts at 0 (p = 0.5), add, then clamp.
+        L = std::clamp((L == L ? L : 0.f) + delta, lmin, lmax);
+      }
+    };
+    for (size_t w = 0; w < occ_bits.size(); ++w) {
+      uint64_t o = occ_bits[w], f = free_bits[w] & ~o;
+      n_occ += __builtin_popcountll(o);
+      n_free += __builtin_popcountll(f);
+      for (; o; o &= o - 1) apply(w * 64 + __builtin_ctzll(o), hit);
+      for (; f; f &= f - 1) apply(w * 64 + __builtin_ctzll(f), miss);
+      occ_bits[w] = free_bits[w] = 0;
+    }
+    if (tree) tree->updateInnerOccupancy();
+    if (st) {
+      st->occupied_voxels = n_occ;
+      st->free_voxels = n_free;
+    }
+  }
+
+  template <typename F>
+  void for_each_known(F&& f) const {
+    if (tree) {
+      for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
+        const auto k = it.getKey();
+        f(Eigen::Vector3i(k[0] - kKeyOffset, k[1] - kKeyOffset, k[2] - kKeyOffset),
+          it->getLogOdds());
+      }
+      return;
+    }
+    for (size_t c = 0; c < logodds.size(); ++c)
+      if (logodds[c] == logodds[c]) f(index_of_cell(c), logodds[c]);
+  }
+
+  Cloud leaves(bool occupied) const {
+    Cloud out;
+    // The paper's split (step III): 0.5 < p <= 1 mapped cloud, 0 <= p < 0.5 mapped v-cloud;
+    // exactly 0.5 (which OctoMap would call occupied) is neither.
+    for_each_known([&](const Eigen::Vector3i& k, float L) {
+      if (occupied ? !(L > 0.f) : !(L < 0.f)) return;
+      out.points.push_back(
+          ((k.cast<float>().array() + 0.5f) * static_cast<float>(p.resolution)).matrix());
+      out.camera.push_back(0);
+      out.pixel.push_back(0);
+    });
+    return out;
   }
 };
 
@@ -105,8 +172,11 @@ OccupancyMap::OccupancyMap(const MapParams& p, const Workspace& ws) {
   const Eigen::Vector3d ext = (ws.max - ws.min) / p.resolution;
   if (ext.prod() > 2e8)
     throw Error("occupancy map: workspace too large for the resolution (> 2e8 voxels)");
-  if (!(p.prob_hit > 0.5 && p.prob_hit < 1 && p.prob_miss > 0 && p.prob_miss < 0.5))
-    throw Error("occupancy map: expected 0.5 < prob_hit < 1 and 0 < prob_miss < 0.5");
+  if (!(p.prob_hit > 0.5 && p.prob_hit < 1 && p.prob_miss > 0 && p.prob_miss < 0.5 &&
+        p.clamp_min > 0 && p.clamp_min < 0.5 && p.clamp_max > 0.5 && p.clamp_max < 1))
+    throw Error(
+        "occupancy map: expected 0.5 < prob_hit < 1, 0 < prob_miss < 0.5, clamp_min < 0.5 < "
+        "clamp_max");
   impl_ = std::make_unique<Impl>(p, ws);
 }
 OccupancyMap::~OccupancyMap() = default;
@@ -116,74 +186,75 @@ FrameInsertStats OccupancyMap::insert_frame(const Frame& f, const Patterns& patt
   auto& I = *impl_;
   FrameInsertStats st;
   const std::vector<PointType> types = classify_points(f, d);
-  VoxelSet occ(I.lo, I.hi), fre(I.lo, I.hi);
-  I.occ.clear();
-  I.fre.clear();
-  // Occupied first: a voxel holding a cloud point of this frame is not free in this frame.
   const auto& K = f.K;
   const Eigen::Matrix3f R = f.T_world_cam.linear().cast<float>();
   const Eigen::Vector3f t = f.T_world_cam.translation().cast<float>();
   for (int v = 0; v < K.height; ++v)
     for (int u = 0; u < K.width; ++u) {
       const size_t i = static_cast<size_t>(v) * K.width + u;
+      // Noise points (Table 1) are isolated flying pixels: neither cloud nor v-cloud.
       if (types[i] == PointType::Invalid || types[i] == PointType::Noise) continue;
       const float z = f.depth[i];
       const Eigen::Vector3f pw =
           R * Eigen::Vector3f(float((u - K.cx) / K.fx) * z, float((v - K.cy) / K.fy) * z, z) + t;
       if (!I.ws.contains(pw)) continue;
       ++st.cloud_points;
-      const Eigen::Vector3i k = I.index(pw);
-      if (occ.insert(k)) I.occ.push_back(k);
+      Impl::set(I.occ_bits, I.cell(I.index(pw)));
     }
+  if (st.cloud_points == 0)
+    throw Error("frame '" + f.camera + "': no valid pixel falls inside the workspace crop");
   for_each_vcloud_point(f, types, patterns, I.ws, [&](const Eigen::Vector3f& q) {
     ++st.vcloud_points;
-    const Eigen::Vector3i k = I.index(q);
-    if (!occ.contains(k) && fre.insert(k)) I.fre.push_back(k);
+    Impl::set(I.free_bits, I.cell(I.index(q)));
   });
-  st.occupied_voxels = I.occ.size();
-  st.free_voxels = I.fre.size();
-  I.commit();
+  I.commit(&st);
   return st;
 }
 
 void OccupancyMap::insert(const std::vector<Eigen::Vector3f>& occupied,
                           const std::vector<Eigen::Vector3f>& free) {
   auto& I = *impl_;
-  VoxelSet occ(I.lo, I.hi), fre(I.lo, I.hi);
-  I.occ.clear();
-  I.fre.clear();
-  for (const auto& p : occupied)
-    if (I.ws.contains(p) && occ.insert(I.index(p))) I.occ.push_back(I.index(p));
-  for (const auto& p : free) {
-    if (!I.ws.contains(p)) continue;
-    const Eigen::Vector3i k = I.index(p);
-    if (!occ.contains(k) && fre.insert(k)) I.fre.push_back(k);
-  }
-  I.commit();
+  for (const auto& p : occupied) Impl::set(I.occ_bits, I.cell(I.index(p)));
+  for (const auto& p : free) Impl::set(I.free_bits, I.cell(I.index(p)));
+  I.commit(nullptr);
+}
+
+Eigen::Vector3i OccupancyMap::index_of(const Eigen::Vector3f& p) const { return impl_->index(p); }
+
+OccupancyMap::State OccupancyMap::state_at(const Eigen::Vector3i& k) const {
+  const float L = impl_->log_odds(impl_->cell(k), k);
+  return L > 0.f ? State::Occupied : L < 0.f ? State::Free : State::Unknown;  // NaN: unknown
 }
 
 OccupancyMap::State OccupancyMap::state(const Eigen::Vector3f& p) const {
-  const double pr = probability(p);
-  if (!(pr == pr)) return State::Unknown;
-  return pr > 0.5 ? State::Occupied : pr < 0.5 ? State::Free : State::Unknown;
+  return state_at(index_of(p));
 }
 
 double OccupancyMap::probability(const Eigen::Vector3f& p) const {
-  const auto& I = *impl_;
-  if (!I.ws.contains(p)) return std::numeric_limits<double>::quiet_NaN();
-  const octomap::OcTreeNode* n = I.tree.search(I.key(I.index(p)));
-  return n ? n->getOccupancy() : std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Vector3i k = index_of(p);
+  const float L = impl_->log_odds(impl_->cell(k), k);
+  return L == L ? 1.0 / (1.0 + std::exp(-static_cast<double>(L)))
+                : std::numeric_limits<double>::quiet_NaN();
 }
 
 Cloud OccupancyMap::mapped_cloud() const { return impl_->leaves(true); }
 Cloud OccupancyMap::mapped_vcloud() const { return impl_->leaves(false); }
-size_t OccupancyMap::leaf_count() const { return impl_->tree.getNumLeafNodes(); }
+size_t OccupancyMap::known_voxels() const {
+  size_t c = 0;
+  impl_->for_each_known([&](const Eigen::Vector3i&, float) { ++c; });
+  return c;
+}
 double OccupancyMap::resolution() const { return impl_->p.resolution; }
 const Workspace& OccupancyMap::workspace() const { return impl_->ws; }
 
 void OccupancyMap::write_bt(const std::string& path) const {
+  octomap::OcTree out(impl_->p.resolution);
+  impl_->configure(out);
+  impl_->for_each_known(
+      [&](const Eigen::Vector3i& k, float L) { out.setNodeValue(impl_->key(k), L, true); });
+  out.updateInnerOccupancy();
   const std::string tmp = path + ".tmp";
-  if (!impl_->tree.writeBinaryConst(tmp)) {
+  if (!out.writeBinaryConst(tmp)) {
     std::filesystem::remove(tmp);
     throw Error(path + ": cannot write OctoMap .bt file");
   }

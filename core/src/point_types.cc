@@ -1,6 +1,7 @@
 #include "vgrasp/core/point_types.h"
 
 #include <cmath>
+#include <limits>
 
 #include "vgrasp/core/error.h"
 
@@ -46,26 +47,35 @@ std::string_view name(PointType t) {
   return "invalid";
 }
 
-std::vector<PointType> classify_points(const Frame& f, double d) {
+std::vector<PointType> classify_points(const Frame& f, double d, int max_gap) {
   if (!(d > 0.0) || !std::isfinite(d))
     throw Error("point types: depth threshold d must be positive");
+  if (max_gap < 0) throw Error("point types: max_gap must be >= 0");
   const int W = f.K.width, H = f.K.height;
   std::vector<PointType> out(f.depth.size(), PointType::Invalid);
   const float df = static_cast<float>(d);
-  // NaN compares false, so an invalid neighbour never opens a direction.
-  auto deeper = [&](float zn, float z) { return zn - z > df; };
+  auto valid = [](float z) { return z > 0.f && std::isfinite(z); };
+  // The first valid pixel from (u, v) in direction (du, dv) within max_gap + 1 steps, or NaN.
+  auto neighbour = [&](int u, int v, int du, int dv) {
+    for (int s = 1; s <= max_gap + 1; ++s) {
+      const int x = u + s * du, y = v + s * dv;
+      if (x < 0 || y < 0 || x >= W || y >= H) break;
+      const float z = f.depth[static_cast<size_t>(y) * W + x];
+      if (valid(z)) return z;
+    }
+    return std::numeric_limits<float>::quiet_NaN();
+  };
   for (int v = 0; v < H; ++v) {
     const float* row = f.depth.data() + static_cast<size_t>(v) * W;
-    const float* up = v > 0 ? row - W : nullptr;
-    const float* down = v + 1 < H ? row + W : nullptr;
     for (int u = 0; u < W; ++u) {
       const float z = row[u];
-      if (!(z > 0.f) || !std::isfinite(z)) continue;
+      if (!valid(z)) continue;
+      // NaN compares false, so a missing neighbour never opens a direction.
       uint8_t bits = 0;
-      if (u > 0 && deeper(row[u - 1], z)) bits |= kLeft;
-      if (u + 1 < W && deeper(row[u + 1], z)) bits |= kRight;
-      if (up && deeper(up[u], z)) bits |= kUp;
-      if (down && deeper(down[u], z)) bits |= kDown;
+      if (neighbour(u, v, -1, 0) - z > df) bits |= kLeft;
+      if (neighbour(u, v, 1, 0) - z > df) bits |= kRight;
+      if (neighbour(u, v, 0, -1) - z > df) bits |= kUp;
+      if (neighbour(u, v, 0, 1) - z > df) bits |= kDown;
       out[static_cast<size_t>(v) * W + u] = static_cast<PointType>(bits);
     }
   }

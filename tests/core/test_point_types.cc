@@ -83,7 +83,7 @@ TEST(PointTypes, AllSixteenTypesAppearAndTheThresholdMatters) {
   EXPECT_EQ(at(t, f, 6, 25), PointType::VerticalSpine);  // the rods' 0.3 m step still counts
 }
 
-TEST(PointTypes, InvalidNeighboursNeverOpenADirection) {
+TEST(PointTypes, InvalidNeighboursWithoutAValidPixelBeyondNeverOpenADirection) {
   Frame f = background();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   put(f, 10, 10, 0.8f);
@@ -91,9 +91,23 @@ TEST(PointTypes, InvalidNeighboursNeverOpenADirection) {
   put(f, 11, 10, nan);
   put(f, 10, 9, nan);
   put(f, 10, 11, 0.8f);
-  const auto t = classify_points(f);
+  const auto t = classify_points(f, kDefaultDepthThreshold, 0);  // no gap skipping
   EXPECT_EQ(at(t, f, 10, 10), PointType::Surface);
   EXPECT_EQ(at(t, f, 9, 10), PointType::Invalid);
   // Its left, right and lower neighbours are the deeper plane; the upper one is the same surface.
   EXPECT_EQ(at(t, f, 10, 11), PointType::DownTip);
+}
+
+TEST(PointTypes, SilhouetteDropoutIsSkippedUpToMaxGap) {
+  // A box edge at u = 10 whose two outer pixels were dropped, as the D435 drops silhouettes.
+  Frame f = background();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int v = 0; v < 20; ++v) {
+    for (int u = 10; u < 20; ++u) put(f, u, v, 0.8f);
+    put(f, 8, v, nan);
+    put(f, 9, v, nan);
+  }
+  EXPECT_EQ(at(classify_points(f, kDefaultDepthThreshold, 3), f, 10, 5), PointType::LeftEdge);
+  EXPECT_EQ(at(classify_points(f, kDefaultDepthThreshold, 2), f, 10, 5), PointType::LeftEdge);
+  EXPECT_EQ(at(classify_points(f, kDefaultDepthThreshold, 1), f, 10, 5), PointType::Surface);
 }

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <limits>
 
 #include "synthetic.h"
 #include "vgrasp/core/completeness.h"
@@ -178,4 +180,43 @@ TEST_F(BoxScene, CompletenessIsOneForTheEmptyFieldAndGrowsWithASecondCamera) {
   const double box_share = 0.1 * 0.1 * 0.1 / (0.3 * 0.3 * 0.15);
   EXPECT_LT(one.p, 1.0 - box_share);
   EXPECT_THROW(completeness({cam(0)}, {e0, e1}, g), Error);
+}
+
+TEST_F(BoxScene, DenseGridFusionEqualsOctoMapNodeUpdates) {
+  MapParams grid_p, tree_p;
+  tree_p.fusion = MapParams::Fusion::OcTreeNodes;
+  OccupancyMap grid(grid_p, ws), tree(tree_p, ws);
+  for (int i = 0; i < 2; ++i) {
+    const Frame f = cam(i);
+    const auto a = grid.insert_frame(f, pats, kDefaultDepthThreshold);
+    const auto b = tree.insert_frame(f, pats, kDefaultDepthThreshold);
+    EXPECT_EQ(a.occupied_voxels, b.occupied_voxels);
+    EXPECT_EQ(a.free_voxels, b.free_voxels);
+  }
+  ASSERT_EQ(grid.known_voxels(), tree.known_voxels());
+  const Cloud gc = grid.mapped_cloud(), tc = tree.mapped_cloud();
+  const Cloud gv = grid.mapped_vcloud(), tv = tree.mapped_vcloud();
+  EXPECT_EQ(gc.size(), tc.size());
+  EXPECT_EQ(gv.size(), tv.size());
+  for (size_t i = 0; i < gv.size(); i += 97) {
+    EXPECT_NEAR(grid.probability(gv.points[i]), tree.probability(gv.points[i]), 1e-6);
+    EXPECT_EQ(tree.state(gv.points[i]), OccupancyMap::State::Free);
+  }
+  for (size_t i = 0; i < gc.size(); i += 13)
+    EXPECT_EQ(tree.state(gc.points[i]), OccupancyMap::State::Occupied);
+}
+
+TEST_F(BoxScene, MapExportsToOctoMapBinaryAndRejectsBadInput) {
+  OccupancyMap m(MapParams{}, ws);
+  m.insert_frame(cam(0), pats, kDefaultDepthThreshold);
+  const std::string path = (std::filesystem::temp_directory_path() / "vgrasp_test_map.bt").string();
+  m.write_bt(path);
+  EXPECT_GT(std::filesystem::file_size(path), 1000u);
+  // An empty crop, a frame with no valid pixel, an unbounded workspace: one clear error each.
+  OccupancyMap far(MapParams{}, Workspace{{5, 5, 5}, {6, 6, 6}});
+  EXPECT_THROW(far.insert_frame(cam(0), pats, kDefaultDepthThreshold), Error);
+  Frame blank = cam(0);
+  std::fill(blank.depth.begin(), blank.depth.end(), std::numeric_limits<float>::quiet_NaN());
+  EXPECT_THROW(m.insert_frame(blank, pats, kDefaultDepthThreshold), Error);
+  EXPECT_THROW(OccupancyMap(MapParams{}, Workspace{}), Error);
 }

@@ -7,6 +7,13 @@
 // Within one frame each voxel is counted once (keys are deduplicated first: the cost then scales
 // with unique voxels, dependency-measurements §4), and a voxel that holds a cloud point of that
 // frame is not also counted free by the same frame.
+//
+// Two fusion back ends give the same numbers (tested): OcTreeNodes updates an octomap::OcTree node
+// by node; DenseGrid (the default) applies OctoMap's update rule — log-odds hit/miss, clamping —
+// to a dense array over the bounded workspace. A frame adds ~400k unique voxels at r = 3 mm;
+// OctoMap's node updates cost ~0.1 µs each (40–60 ms a frame on 2 cores), the array ~2 ns, and
+// the key-point and visibility filters query voxels by the thousand, which an array answers
+// without a tree descent. The OcTree is built from the array only to export a .bt file.
 #pragma once
 
 #include <Eigen/Core>
@@ -29,6 +36,8 @@ struct MapParams {
   double prob_miss = 0.4;
   double clamp_min = 0.1192;
   double clamp_max = 0.971;
+  enum class Fusion { DenseGrid, OcTreeNodes };
+  Fusion fusion = Fusion::DenseGrid;
 };
 
 struct FrameInsertStats {
@@ -54,10 +63,14 @@ class OccupancyMap {
 
   enum class State : uint8_t { Unknown, Occupied, Free };
   State state(const Eigen::Vector3f& p) const;
-  double probability(const Eigen::Vector3f& p) const;  // NaN where unknown
+  double probability(const Eigen::Vector3f& p) const;  // NaN where unknown or outside
   Cloud mapped_cloud() const;                          // voxel centres, p > 0.5
   Cloud mapped_vcloud() const;                         // voxel centres, p < 0.5
-  size_t leaf_count() const;
+  size_t known_voxels() const;                         // voxels some frame observed (p != unknown)
+  // Fast queries for the filters: the voxel index of a point (OctoMap's key minus 2^15) and the
+  // state of a voxel by index.
+  Eigen::Vector3i index_of(const Eigen::Vector3f& p) const;
+  State state_at(const Eigen::Vector3i& index) const;
   double resolution() const;
   const Workspace& workspace() const;
 

@@ -2,9 +2,11 @@
 // A neighbour whose depth is larger than the pixel's by more than the threshold d "opens" that
 // direction (the 'o' cells of Table 1). The four bits (left, right, up, down) give the 16 types.
 //
-// Invalid (NaN) neighbours and neighbours outside the image never open a direction: nothing was
-// seen there, so the v-cloud must not claim that space as visible. Such pixels fall back to the
-// type their valid neighbours give (a pixel surrounded only by invalid pixels is a surface point).
+// Invalid (NaN) neighbours: a real D435 drops pixels along silhouettes (sim/depth_noise.h), so the
+// neighbour in a direction is the first valid pixel within `max_gap` steps. If there is none (a
+// wider hole, or the image border), the direction stays closed: nothing was seen there, and the
+// v-cloud must not claim that space as visible. A pixel with no valid neighbour at all is a
+// surface point (its line pattern only covers its own ray).
 #pragma once
 
 #include <cstdint>
@@ -47,7 +49,11 @@ std::string_view name(PointType t);
 // Fig. 8 quotes d = 0.07 m. Default l = 0.07 m (paper §2.4), so d = 0.075 m.
 inline constexpr double kDefaultDepthThreshold = 0.075;
 
+// Invalid pixels skipped when looking for a neighbour (see above).
+inline constexpr int kDefaultMaxGap = 3;
+
 // Types of every pixel of `f`, row-major like its depth; Invalid where depth is not valid.
-std::vector<PointType> classify_points(const Frame& f, double d = kDefaultDepthThreshold);
+std::vector<PointType> classify_points(const Frame& f, double d = kDefaultDepthThreshold,
+                                       int max_gap = kDefaultMaxGap);
 
 }  // namespace vgrasp

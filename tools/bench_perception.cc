@@ -1,0 +1,85 @@
+// Benchmark of the perception core on rendered scenes (issue 3): per 848x480 frame, point typing,
+// v-cloud + mapping (steps II + III), and OctoMap's ray-casting insertion of the same cloud at the
+// same resolution (the paper's 1.2 s baseline, §2.2), all measured in the same run. Medians.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "vgrasp/core/occupancy_map.h"
+#include "vgrasp/core/point_types.h"
+#include "vgrasp/core/vcloud.h"
+#include "vgrasp/sim/depth_camera.h"
+#include "vgrasp/sim/egl_context.h"
+#include "vgrasp/sim/sim_backend.h"
+#include "vgrasp/sim/world.h"
+
+using namespace vgrasp;
+using clk = std::chrono::steady_clock;
+
+namespace {
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty()      ? 0
+         : v.size() % 2 ? v[v.size() / 2]
+                        : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+double ms_since(clk::time_point a) {
+  return std::chrono::duration<double, std::milli>(clk::now() - a).count();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 10;
+  const std::string scenes = std::string(VGRASP_SOURCE_DIR) + "/scenes/";
+  const VCloudParams vp;
+  const Patterns pats = make_patterns(vp.r, vp.l);
+  // The field (0.3 m square) with a margin of l around it, from the table to 0.25 m up.
+  const Workspace ws{{-0.22, -0.22, -0.005}, {0.22, 0.22, 0.25}};
+  sim::EglContext egl;
+  std::printf(
+      "vgrasp perception benchmark: r = %.3f m, l = %.3f m, d = %.3f m, %d frames per scene\n",
+      vp.r, vp.l, vp.d, reps);
+  std::printf("%-9s %10s %10s %12s %12s %12s %12s %10s %10s %8s\n", "scene", "typing", "vcloud+map",
+              "(OcTree)", "ray insert", "occ voxels", "free voxels", "vc points", "cloud pts",
+              "speed-up");
+  std::vector<double> all_map, all_ray;
+  for (const char* name : {"steps", "pillars", "tabletop"}) {
+    const sim::SceneConfig cfg = sim::load_scene(scenes + name + ".yaml");
+    const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+    std::vector<double> t_type, t_map, t_ray, t_tree;
+    FrameInsertStats st;
+    for (int i = 0; i < reps; ++i) {
+      sim::World world(cfg, pool, static_cast<uint64_t>(200 + i));
+      sim::SimBackend be(world, egl);
+      const Frame f = be.observe().frames[0];
+      auto a = clk::now();
+      const auto types = classify_points(f, vp.d);
+      t_type.push_back(ms_since(a));
+      OccupancyMap map(MapParams{}, ws);
+      a = clk::now();
+      st = map.insert_frame(f, pats, vp.d);
+      t_map.push_back(ms_since(a));
+      if (i < std::max(3, reps / 3)) {
+        t_ray.push_back(1000.0 * OccupancyMap::ray_insert_seconds(f, ws, vp.r));
+        MapParams tp;
+        tp.fusion = MapParams::Fusion::OcTreeNodes;  // the same fusion, node by node in an OcTree
+        OccupancyMap tree(tp, ws);
+        a = clk::now();
+        tree.insert_frame(f, pats, vp.d);
+        t_tree.push_back(ms_since(a));
+      }
+    }
+    const double m = median(t_map), rr = median(t_ray);
+    all_map.insert(all_map.end(), t_map.begin(), t_map.end());
+    all_ray.insert(all_ray.end(), t_ray.begin(), t_ray.end());
+    std::printf("%-9s %7.1f ms %7.1f ms %9.1f ms %9.0f ms %12zu %12zu %10zu %10zu %7.0fx\n", name,
+                median(t_type), m, median(t_tree), rr, st.occupied_voxels, st.free_voxels,
+                st.vcloud_points, st.cloud_points, rr / m);
+  }
+  std::printf(
+      "all       median v-cloud+mapping %.1f ms per frame, ray insertion %.0f ms: %.0fx faster\n",
+      median(all_map), median(all_ray), median(all_ray) / median(all_map));
+  return 0;
+}
