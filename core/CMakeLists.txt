@@ -8,6 +8,9 @@ add_library(vgrasp_core
   src/vcloud.cc
   src/occupancy_map.cc
   src/completeness.cc
+  src/point_grid.cc
+  src/candidates.cc
+  src/visibility_filter.cc
 )
 target_include_directories(vgrasp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vgrasp_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE octomap octomath nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)

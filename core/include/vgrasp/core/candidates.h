@@ -1,0 +1,82 @@
+// Paper step IV (Fig. 3, §2.1) with GPD's method (ten Pas et al.; thesis §3.1.2): N points of the
+// mapped cloud are sampled uniformly at random; each gets a local Darboux frame (surface normal and
+// principal curvature axis, from the normals around it); hands are searched by turning the approach
+// about the curvature axis and sliding the hand sideways and forward; a hand is a candidate when
+// its fingers and palm hit no point and at least `min_closing_points` lie between the fingers.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <vector>
+
+#include "vgrasp/core/cloud.h"
+#include "vgrasp/core/gripper.h"
+#include "vgrasp/core/occupancy_map.h"
+#include "vgrasp/core/random.h"
+
+namespace vgrasp {
+
+// A candidate grasp. Hand frame as in gripper.h: origin at the palm centre, x approach, y closing,
+// z hand axis; the fingers span x in [0, depth] at y = ±(aperture/2 + finger_width/2).
+struct GraspCandidate {
+  Eigen::Isometry3d T_world_hand = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d sample = Eigen::Vector3d::Zero();  // the sampled cloud point
+  double width = 0.0;      // lateral extent of the points between the fingers (m)
+  int closing_points = 0;  // points between the fingers
+  int sample_index = 0;    // which of the N samples
+  int orientation = 0;     // which of the orientations about the curvature axis
+  bool antipodal = false;  // GPD's geometric label: both contacts inside the friction cone
+  // Filled by later steps.
+  double visibility = 0.0;  // V_g (eq. 1)
+  double score = 0.0;       // classifier score in [-1, 1]
+  // Grasp centre: between the fingertips' mid-length, where the object sits.
+  Eigen::Vector3d centre(const GripperGeometry& g) const {
+    return T_world_hand * Eigen::Vector3d(0.5 * g.depth, 0.0, 0.0);
+  }
+};
+
+struct CandidateParams {
+  int num_samples = 2000;  // paper §4.1: "we set the number of grasp candidates (N) equal to 2,000"
+  double nn_radius = 0.01;           // m, normals averaged for the Darboux frame (GPD nn_radius)
+  double normals_radius = 0.01;      // m, PCA neighbourhood of each normal
+  int num_orientations = 8;          // GPD: -90°..67.5° about the curvature axis in 22.5° steps
+  int num_finger_placements = 10;    // GPD: lateral hand positions tried
+  double deepen_step = 0.005;        // m, GPD deepen_hand step
+  int min_closing_points = 3;        // points that must lie between the fingers
+  double min_width = 0.004;          // m, narrower is noise, not an object
+  double palm_thickness = 0.03;      // m behind the palm checked for collision (the wrist)
+  double min_sample_height = 0.005;  // m above the table plane z = 0 (GPD sample_above_plane)
+  double friction_cone = 20.0 * M_PI / 180.0;  // GPD friction_coeff 20° (antipodal label)
+  double antipodal_band = 0.003;               // m, GPD's extremal band
+  int antipodal_min_points = 3;                // GPD min_viable is 6 on its 3 mm voxels of dense
+                                               // mesh clouds; our 3 mm map has ~1 point per voxel
+  int threads = 2;
+};
+
+struct CandidateStats {
+  int samples = 0;
+  int frames_estimated = 0;  // samples with a usable Darboux frame
+  int hands_evaluated = 0;   // sample x orientation
+  double seconds_normals = 0, seconds_search = 0;
+};
+
+// `cloud`: the mapped cloud (voxel centres on the r-grid); `map` tells which side of the surface is
+// free, to orient normals outwards; `views` are camera positions, used when the map cannot tell.
+// Deterministic for a given rng state, whatever `threads`.
+std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const OccupancyMap& map,
+                                                const std::vector<Eigen::Vector3d>& views,
+                                                const GripperGeometry& g, const CandidateParams& p,
+                                                Rng& rng, CandidateStats* stats = nullptr);
+
+// The hand-geometry test used by the search, exposed for tests: given points in the hand frame,
+// does a hand at `T_world_hand` collide (fingers or palm), and how many points lie between the
+// fingers?
+struct HandCheck {
+  bool collides = false;
+  int closing = 0;
+  double y_min = 0, y_max = 0;  // lateral extent of the closing points
+};
+HandCheck check_hand(const std::vector<Eigen::Vector3f>& points_in_hand, const GripperGeometry& g,
+                     double palm_thickness);
+
+}  // namespace vgrasp

@@ -1,0 +1,60 @@
+// Paper step V: removing unsafe candidates with the mapped v-cloud.
+//  §3.1, Fig. 9 — key points: the palm key point must lie in the mapped v-cloud and at least 2r
+//  from the object (the mapped cloud); both finger mid-length key points must lie in the v-cloud.
+//  §3.2, Fig. 10, eq. 1 — grasp visibility: in the hand's closing plane, the area the fingers sweep
+//  while closing (green) against the area the v-cloud covers (gray); V_g = N_intersection /
+//  N_gripper, and candidates with V_g below the threshold (0.9) are removed.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "vgrasp/core/candidates.h"
+#include "vgrasp/core/gripper.h"
+#include "vgrasp/core/occupancy_map.h"
+
+namespace vgrasp {
+
+struct VisibilityParams {
+  double min_visibility = 0.9;  // paper §3.2: "a threshold (90% in our experiments)"
+  int image_pixels = 60;        // paper §2.4: grasp images of 60 x 60 pixels, as GPD
+};
+
+// The images of Fig. 10 for one candidate, row = approach (x from palm 0 to fingertips), column =
+// closing direction (y from -outer/2 to +outer/2); 1 = set.
+struct GraspImages {
+  int size = 0;
+  std::vector<uint8_t> object;   // mapped cloud in the hand slab (Fig. 10 a)
+  std::vector<uint8_t> gripper;  // swept by the closing fingers (Fig. 10 b, green)
+  std::vector<uint8_t> vcloud;   // covered by the mapped v-cloud (Fig. 10 c, gray)
+  int n_gripper = 0, n_intersection = 0;
+  double visibility() const { return n_gripper ? double(n_intersection) / n_gripper : 0.0; }
+};
+
+struct KeyPoints {
+  Eigen::Vector3d palm, finger1, finger2;  // world frame
+};
+KeyPoints key_points(const GraspCandidate& c, const GripperGeometry& g);
+
+enum class KeyPointVerdict : uint8_t { Pass, PalmNotVisible, PalmTooClose, FingerNotVisible };
+KeyPointVerdict check_key_points(const GraspCandidate& c, const OccupancyMap& map,
+                                 const GripperGeometry& g);
+
+GraspImages grasp_images(const GraspCandidate& c, const OccupancyMap& map, const GripperGeometry& g,
+                         int pixels = 60);
+
+struct FilterReport {
+  int input = 0;
+  int removed_palm_not_visible = 0, removed_palm_too_close = 0, removed_finger = 0;  // §3.1
+  int removed_visibility = 0;                                                        // §3.2
+  int output = 0;
+  double seconds_keypoints = 0, seconds_visibility = 0;
+};
+
+// Applies §3.1 then §3.2; survivors keep their V_g in `visibility`. Order is preserved.
+std::vector<GraspCandidate> filter_by_visibility(const std::vector<GraspCandidate>& in,
+                                                 const OccupancyMap& map, const GripperGeometry& g,
+                                                 const VisibilityParams& p,
+                                                 FilterReport* report = nullptr, int threads = 2);
+
+}  // namespace vgrasp

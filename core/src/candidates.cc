@@ -1,0 +1,259 @@
+#include "vgrasp/core/candidates.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "vgrasp/core/error.h"
+#include "vgrasp/core/point_grid.h"
+
+namespace vgrasp {
+
+namespace {
+
+using clk = std::chrono::steady_clock;
+
+// Runs f(i) for i in [0, n) on `threads` threads, each on a contiguous block, so results written
+// by index are the same whatever the thread count.
+template <typename F>
+void parallel_for(int n, int threads, F&& f) {
+  threads = std::max(1, std::min(threads, n));
+  if (threads == 1) {
+    for (int i = 0; i < n; ++i) f(i);
+    return;
+  }
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      for (int i = n * t / threads; i < n * (t + 1) / threads; ++i) f(i);
+    });
+  for (auto& th : pool) th.join();
+}
+
+}  // namespace
+
+HandCheck check_hand(const std::vector<Eigen::Vector3f>& pts, const GripperGeometry& g,
+                     double palm_thickness) {
+  HandCheck h;
+  const float half = static_cast<float>(g.max_aperture / 2),
+              fw = static_cast<float>(g.finger_width);
+  const float depth = static_cast<float>(g.depth), hz = static_cast<float>(g.height / 2);
+  const float palm = static_cast<float>(palm_thickness);
+  h.y_min = 1e9;
+  h.y_max = -1e9;
+  for (const auto& p : pts) {
+    if (std::fabs(p.z()) > hz) continue;
+    const float ay = std::fabs(p.y());
+    if (p.x() >= 0.f && p.x() <= depth) {
+      if (ay < half) {
+        ++h.closing;
+        h.y_min = std::min<double>(h.y_min, p.y());
+        h.y_max = std::max<double>(h.y_max, p.y());
+      } else if (ay <= half + fw) {
+        h.collides = true;  // a finger
+        return h;
+      }
+    } else if (p.x() < 0.f && p.x() >= -palm && ay <= half + fw) {
+      h.collides = true;  // the palm / wrist
+      return h;
+    }
+  }
+  return h;
+}
+
+std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const OccupancyMap& map,
+                                                const std::vector<Eigen::Vector3d>& views,
+                                                const GripperGeometry& g, const CandidateParams& p,
+                                                Rng& rng, CandidateStats* stats) {
+  if (p.num_samples <= 0) throw Error("candidates: num_samples must be positive");
+  if (p.num_orientations <= 0 || p.num_finger_placements <= 0)
+    throw Error("candidates: num_orientations and num_finger_placements must be positive");
+  CandidateStats st;
+  std::vector<GraspCandidate> out;
+  if (cloud.size() == 0) {
+    if (stats) *stats = st;
+    return out;
+  }
+  const auto t0 = clk::now();
+  const auto& P = cloud.points;
+  const PointGrid grid(P, map.workspace(), std::max(p.nn_radius, p.normals_radius));
+
+  // Samples: uniform without replacement among points above the table plane.
+  std::vector<uint32_t> eligible;
+  for (uint32_t i = 0; i < P.size(); ++i)
+    if (P[i].z() > p.min_sample_height) eligible.push_back(i);
+  const int n = std::min<int>(p.num_samples, static_cast<int>(eligible.size()));
+  for (int i = 0; i < n; ++i) std::swap(eligible[i], eligible[i + rng.below(eligible.size() - i)]);
+  eligible.resize(static_cast<size_t>(n));
+  st.samples = n;
+
+  // Normals where a Darboux frame or the antipodal test needs them: near samples and in the
+  // closing regions, i.e. everywhere within reach of a sample.
+  const double half_ap = g.max_aperture / 2;
+  const double reach =
+      std::hypot(g.depth + p.palm_thickness + g.init_bite, half_ap + g.finger_width) + 0.005;
+  std::vector<uint8_t> need(P.size(), 0);
+  for (uint32_t s : eligible)
+    grid.radius(P[s], static_cast<float>(g.depth + g.init_bite), [&](uint32_t i) { need[i] = 1; });
+  std::vector<uint32_t> todo;
+  for (uint32_t i = 0; i < P.size(); ++i)
+    if (need[i]) todo.push_back(i);
+  std::vector<Eigen::Vector3f> normal(P.size(), Eigen::Vector3f::Zero());
+  const float step2r = static_cast<float>(2 * map.resolution());
+  Eigen::Vector3f view_mean = Eigen::Vector3f::Zero();
+  for (const auto& v : views) view_mean += v.cast<float>();
+  if (!views.empty()) view_mean /= static_cast<float>(views.size());
+  parallel_for(static_cast<int>(todo.size()), p.threads, [&](int k) {
+    const uint32_t i = todo[k];
+    Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+    Eigen::Matrix3f C = Eigen::Matrix3f::Zero();
+    int cnt = 0;
+    grid.radius(P[i], static_cast<float>(p.normals_radius), [&](uint32_t j) {
+      mean += P[j];
+      C += P[j] * P[j].transpose();
+      ++cnt;
+    });
+    if (cnt < 5) return;
+    mean /= static_cast<float>(cnt);
+    C = C / static_cast<float>(cnt) - mean * mean.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
+    es.computeDirect(C);
+    Eigen::Vector3f nrm = es.eigenvectors().col(0);  // smallest variance
+    // Outwards = towards the side the map knows to be free; else towards the cameras.
+    const auto out_state = map.state(P[i] + step2r * nrm),
+               in_state = map.state(P[i] - step2r * nrm);
+    const bool flip =
+        (in_state == OccupancyMap::State::Free && out_state != OccupancyMap::State::Free) ||
+        (in_state == out_state && nrm.dot(view_mean - P[i]) < 0.f);
+    normal[i] = flip ? -nrm : nrm;
+  });
+  const auto t1 = clk::now();
+
+  // Hand search per sample.
+  std::vector<std::vector<GraspCandidate>> per_sample(static_cast<size_t>(n));
+  std::vector<uint8_t> framed(static_cast<size_t>(n), 0);
+  parallel_for(n, p.threads, [&](int si) {
+    const Eigen::Vector3f s = P[eligible[si]];
+    Eigen::Matrix3f M = Eigen::Matrix3f::Zero();
+    Eigen::Vector3f nsum = Eigen::Vector3f::Zero();
+    int cnt = 0;
+    grid.radius(s, static_cast<float>(p.nn_radius), [&](uint32_t j) {
+      if (normal[j].squaredNorm() == 0.f) return;
+      M += normal[j] * normal[j].transpose();
+      nsum += normal[j];
+      ++cnt;
+    });
+    if (cnt < 3) return;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
+    es.computeDirect(M);
+    Eigen::Vector3d nrm = es.eigenvectors().col(2).cast<double>();  // largest: the normal
+    if (nrm.dot(nsum.cast<double>()) < 0) nrm = -nrm;
+    const Eigen::Vector3d axis =
+        es.eigenvectors().col(0).cast<double>();  // smallest: curvature axis
+    const Eigen::Vector3d binormal = axis.cross(nrm).normalized();
+    framed[si] = 1;
+    // Points of the slab |(q - s) . axis| <= height / 2 within reach, in (-normal, binormal, axis).
+    std::vector<Eigen::Vector3f> local;
+    std::vector<uint32_t> local_index;
+    grid.radius(s, static_cast<float>(reach), [&](uint32_t j) {
+      const Eigen::Vector3d d = (P[j] - s).cast<double>();
+      const double w = d.dot(axis);
+      if (std::fabs(w) > g.height / 2) return;
+      local.emplace_back(static_cast<float>(-d.dot(nrm)), static_cast<float>(d.dot(binormal)),
+                         static_cast<float>(w));
+      local_index.push_back(j);
+    });
+    std::vector<Eigen::Vector3f> hand_pts(local.size());
+    for (int oi = 0; oi < p.num_orientations; ++oi) {
+      // GPD: orientations from -90° in steps of 180° / num_orientations about the curvature axis.
+      const double th = -M_PI / 2 + M_PI * oi / p.num_orientations;
+      const double c = std::cos(th), sn = std::sin(th);
+      // Hand x (approach) and y (closing) in the (-normal, binormal) plane, z along the axis.
+      auto to_hand = [&](double x0, double c0) {
+        for (size_t k = 0; k < local.size(); ++k) {
+          const auto& q = local[k];
+          const double hx = c * q.x() + sn * q.y(), hy = -sn * q.x() + c * q.y();
+          hand_pts[k] =
+              Eigen::Vector3f(static_cast<float>(hx - x0), static_cast<float>(hy - c0), q.z());
+        }
+      };
+      // Fingertips start init_bite past the sample; try lateral placements; keep the middle valid.
+      double x_b = g.init_bite - g.depth;
+      std::vector<double> valid;
+      for (int k = 0; k < p.num_finger_placements; ++k) {
+        const double c0 = p.num_finger_placements == 1
+                              ? 0.0
+                              : (-half_ap + g.max_aperture * (k + 0.5) / p.num_finger_placements);
+        to_hand(x_b, c0);
+        const HandCheck h = check_hand(hand_pts, g, p.palm_thickness);
+        if (!h.collides && h.closing >= p.min_closing_points) valid.push_back(c0);
+      }
+      if (valid.empty()) continue;
+      double c0 = valid[valid.size() / 2];
+      // Deepen: push the hand forward while it stays collision-free (GPD deepen_hand).
+      HandCheck best;
+      to_hand(x_b, c0);
+      best = check_hand(hand_pts, g, p.palm_thickness);
+      while (x_b + p.deepen_step <= g.init_bite) {
+        to_hand(x_b + p.deepen_step, c0);
+        const HandCheck h = check_hand(hand_pts, g, p.palm_thickness);
+        if (h.collides || h.closing < p.min_closing_points) break;
+        x_b += p.deepen_step;
+        best = h;
+      }
+      // Centre the fingers on what lies between them, if that stays free.
+      const double shift = 0.5 * (best.y_min + best.y_max);
+      to_hand(x_b, c0 + shift);
+      const HandCheck centred = check_hand(hand_pts, g, p.palm_thickness);
+      if (!centred.collides && centred.closing >= p.min_closing_points) {
+        c0 += shift;
+        best = centred;
+      }
+      const double width = best.y_max - best.y_min;
+      if (width < p.min_width) continue;
+      GraspCandidate gc;
+      const Eigen::Vector3d ax = c * (-nrm) + sn * binormal;   // approach
+      const Eigen::Vector3d ay = -sn * (-nrm) + c * binormal;  // closing
+      // GPD's geometric label (antipodal.cpp, thesis §3.1.5): points within `antipodal_band` of
+      // each extreme of the closing region whose normals lie inside the friction cone about the
+      // closing direction, at least `antipodal_min_points` on each side.
+      {
+        to_hand(x_b, c0);
+        const float cos_cone = static_cast<float>(std::cos(p.friction_cone));
+        const Eigen::Vector3f yf = ay.cast<float>();
+        int left = 0, right = 0;
+        for (size_t k = 0; k < hand_pts.size(); ++k) {
+          const auto& q = hand_pts[k];
+          if (q.x() < 0 || q.x() > g.depth || std::fabs(q.y()) >= half_ap ||
+              std::fabs(q.z()) > g.height / 2)
+            continue;
+          const Eigen::Vector3f& nq = normal[local_index[k]];
+          if (q.y() <= best.y_min + p.antipodal_band && nq.dot(-yf) > cos_cone) ++left;
+          if (q.y() >= best.y_max - p.antipodal_band && nq.dot(yf) > cos_cone) ++right;
+        }
+        gc.antipodal = left >= p.antipodal_min_points && right >= p.antipodal_min_points;
+      }
+      gc.T_world_hand.linear().col(0) = ax;
+      gc.T_world_hand.linear().col(1) = ay;
+      gc.T_world_hand.linear().col(2) = ax.cross(ay);
+      gc.T_world_hand.translation() = s.cast<double>() + x_b * ax + c0 * ay;
+      gc.sample = s.cast<double>();
+      gc.width = width;
+      gc.closing_points = best.closing;
+      gc.sample_index = si;
+      gc.orientation = oi;
+      per_sample[si].push_back(gc);
+    }
+  });
+  for (auto& v : per_sample) out.insert(out.end(), v.begin(), v.end());
+  st.frames_estimated = static_cast<int>(std::count(framed.begin(), framed.end(), 1));
+  st.hands_evaluated = st.frames_estimated * p.num_orientations;
+  st.seconds_normals = std::chrono::duration<double>(t1 - t0).count();
+  st.seconds_search = std::chrono::duration<double>(clk::now() - t1).count();
+  if (stats) *stats = st;
+  return out;
+}
+
+}  // namespace vgrasp

@@ -1,0 +1,150 @@
+#include "vgrasp/core/visibility_filter.h"
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "vgrasp/core/error.h"
+
+namespace vgrasp {
+
+using State = OccupancyMap::State;
+
+KeyPoints key_points(const GraspCandidate& c, const GripperGeometry& g) {
+  const double y = g.max_aperture / 2 + g.finger_width / 2;
+  return {c.T_world_hand * Eigen::Vector3d(0, 0, 0),
+          c.T_world_hand * Eigen::Vector3d(g.depth / 2, -y, 0),
+          c.T_world_hand * Eigen::Vector3d(g.depth / 2, y, 0)};
+}
+
+KeyPointVerdict check_key_points(const GraspCandidate& c, const OccupancyMap& map,
+                                 const GripperGeometry& g) {
+  const KeyPoints k = key_points(c, g);
+  const Eigen::Vector3f palm = k.palm.cast<float>();
+  if (map.state(palm) != State::Free) return KeyPointVerdict::PalmNotVisible;
+  // "at least at a distance 2r from the surface of the object": no mapped-cloud voxel within 2r.
+  const double r = map.resolution();
+  const Eigen::Vector3i pk = map.index_of(palm);
+  for (int dz = -2; dz <= 2; ++dz)
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dx = -2; dx <= 2; ++dx) {
+        const Eigen::Vector3i q = pk + Eigen::Vector3i(dx, dy, dz);
+        if (map.state_at(q) != State::Occupied) continue;
+        const Eigen::Vector3f centre =
+            ((q.cast<float>().array() + 0.5f) * static_cast<float>(r)).matrix();
+        if ((centre - palm).norm() < 2 * r) return KeyPointVerdict::PalmTooClose;
+      }
+  if (map.state(k.finger1.cast<float>()) != State::Free ||
+      map.state(k.finger2.cast<float>()) != State::Free)
+    return KeyPointVerdict::FingerNotVisible;
+  return KeyPointVerdict::Pass;
+}
+
+GraspImages grasp_images(const GraspCandidate& c, const OccupancyMap& map, const GripperGeometry& g,
+                         int N) {
+  if (N < 4 || N > 1024) throw Error("grasp images: pixels must be in 4..1024");
+  GraspImages im;
+  im.size = N;
+  im.object.assign(static_cast<size_t>(N) * N, 0);
+  im.gripper.assign(im.object.size(), 0);
+  im.vcloud.assign(im.object.size(), 0);
+  const double outer = g.outer_diameter(), r = map.resolution();
+  const int nz = std::max(1, static_cast<int>(std::ceil(g.height / r)));
+  // Sample each pixel's column through the hand slab at the map resolution.
+  for (int row = 0; row < N; ++row) {
+    const double x = (row + 0.5) * g.depth / N;
+    for (int col = 0; col < N; ++col) {
+      const double y = -outer / 2 + (col + 0.5) * outer / N;
+      bool obj = false, free = false;
+      for (int k = 0; k < nz; ++k) {
+        const double z = -g.height / 2 + (k + 0.5) * g.height / nz;
+        const State s = map.state((c.T_world_hand * Eigen::Vector3d(x, y, z)).cast<float>());
+        obj |= s == State::Occupied;
+        free |= s == State::Free;
+      }
+      im.object[row * N + col] = obj;
+      im.vcloud[row * N + col] = free;
+    }
+  }
+  // The fingers start open (their inner faces at ±aperture/2) and close until they touch what lies
+  // between them: finger 1 sweeps from -outer/2 to the nearest object pixel on its side, finger 2
+  // likewise; the object itself is not swept.
+  double y_lo = 0, y_hi = 0;  // extent of the object between the fingers
+  bool any = false;
+  for (int row = 0; row < N; ++row)
+    for (int col = 0; col < N; ++col) {
+      if (!im.object[row * N + col]) continue;
+      const double y = -outer / 2 + (col + 0.5) * outer / N;
+      if (std::fabs(y) >= g.max_aperture / 2) continue;
+      y_lo = any ? std::min(y_lo, y) : y;
+      y_hi = any ? std::max(y_hi, y) : y;
+      any = true;
+    }
+  if (!any) y_lo = y_hi = 0;  // closing on nothing: the fingers sweep to the middle
+  for (int row = 0; row < N; ++row)
+    for (int col = 0; col < N; ++col) {
+      const double y = -outer / 2 + (col + 0.5) * outer / N;
+      const bool swept = y < y_lo || y > y_hi;
+      const size_t i = static_cast<size_t>(row) * N + col;
+      if (!swept || im.object[i]) continue;
+      im.gripper[i] = 1;
+      ++im.n_gripper;
+      im.n_intersection += im.vcloud[i];
+    }
+  return im;
+}
+
+std::vector<GraspCandidate> filter_by_visibility(const std::vector<GraspCandidate>& in,
+                                                 const OccupancyMap& map, const GripperGeometry& g,
+                                                 const VisibilityParams& p, FilterReport* report,
+                                                 int threads) {
+  if (!(p.min_visibility >= 0 && p.min_visibility <= 1))
+    throw Error("visibility: min_visibility must be in [0, 1]");
+  FilterReport rep;
+  rep.input = static_cast<int>(in.size());
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<GraspCandidate> kp;
+  for (const auto& c : in) {
+    switch (check_key_points(c, map, g)) {
+      case KeyPointVerdict::Pass:
+        kp.push_back(c);
+        break;
+      case KeyPointVerdict::PalmNotVisible:
+        ++rep.removed_palm_not_visible;
+        break;
+      case KeyPointVerdict::PalmTooClose:
+        ++rep.removed_palm_too_close;
+        break;
+      case KeyPointVerdict::FingerNotVisible:
+        ++rep.removed_finger;
+        break;
+    }
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  std::vector<double> vis(kp.size(), 0.0);
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(kp.size())));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      for (size_t i = kp.size() * t / threads; i < kp.size() * (t + 1) / threads; ++i)
+        vis[i] = grasp_images(kp[i], map, g, p.image_pixels).visibility();
+    });
+  for (auto& th : pool) th.join();
+  std::vector<GraspCandidate> out;
+  for (size_t i = 0; i < kp.size(); ++i) {
+    if (vis[i] < p.min_visibility) {
+      ++rep.removed_visibility;
+      continue;
+    }
+    out.push_back(kp[i]);
+    out.back().visibility = vis[i];
+  }
+  rep.output = static_cast<int>(out.size());
+  rep.seconds_keypoints = std::chrono::duration<double>(t1 - t0).count();
+  rep.seconds_visibility =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  if (report) *report = rep;
+  return out;
+}
+
+}  // namespace vgrasp

@@ -1,0 +1,167 @@
+// Steps IV and V on synthetic scenes: candidates on a known box are antipodal and collision-free;
+// a candidate whose finger reaches into space no camera saw is removed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "synthetic.h"
+#include "vgrasp/core/candidates.h"
+#include "vgrasp/core/occupancy_map.h"
+#include "vgrasp/core/visibility_filter.h"
+
+using namespace vgrasp;
+using synthetic::Box;
+
+namespace {
+
+struct Scene {
+  Workspace ws{{-0.2, -0.2, -0.01}, {0.2, 0.2, 0.25}};
+  GripperGeometry g;
+  std::unique_ptr<OccupancyMap> map;
+  Cloud cloud;
+  std::vector<Eigen::Vector3d> views;
+  Scene(const std::vector<Box>& boxes, const std::vector<Eigen::Isometry3d>& cams) {
+    map = std::make_unique<OccupancyMap>(MapParams{}, ws);
+    const VCloudParams vp;
+    const Patterns pats = make_patterns(vp.r, vp.l);
+    for (const auto& T : cams) {
+      map->insert_frame(synthetic::render(T, boxes, true, 480, 360, 380.0), pats, vp.d);
+      views.push_back(T.translation());
+    }
+    cloud = map->mapped_cloud();
+  }
+};
+
+// A 4 x 4 x 6 cm box, narrow enough for the KG-2 across any pair of side faces.
+const Box kBox{{-0.02, -0.02, 0.0}, {0.02, 0.02, 0.06}};
+
+}  // namespace
+
+TEST(HandCheck, FingersPalmAndClosingRegionByHand) {
+  GripperGeometry g;  // aperture 85 mm, finger 12 mm, depth 60 mm, height 18 mm
+  EXPECT_FALSE(check_hand({{0.03f, 0.0f, 0.0f}}, g, 0.03).collides);
+  EXPECT_EQ(check_hand({{0.03f, 0.0f, 0.0f}}, g, 0.03).closing, 1);
+  EXPECT_TRUE(check_hand({{0.03f, 0.045f, 0.0f}}, g, 0.03).collides);    // inside finger 2
+  EXPECT_TRUE(check_hand({{-0.01f, 0.0f, 0.0f}}, g, 0.03).collides);     // behind the palm
+  EXPECT_FALSE(check_hand({{0.03f, 0.045f, 0.02f}}, g, 0.03).collides);  // above the finger
+  EXPECT_FALSE(check_hand({{0.07f, 0.045f, 0.0f}}, g, 0.03).collides);   // beyond the tips
+}
+
+TEST(Candidates, OnAKnownBoxTheyAreAntipodalAndCollisionFree) {
+  Scene s({kBox}, {synthetic::rig_camera(0), synthetic::rig_camera(1)});
+  CandidateParams p;
+  p.num_samples = 300;
+  Rng rng(5);
+  CandidateStats st;
+  const auto cands = generate_candidates(s.cloud, *s.map, s.views, s.g, p, rng, &st);
+  EXPECT_EQ(st.samples, 300);
+  ASSERT_GT(cands.size(), 20u);
+  int on_box = 0, antipodal = 0, aligned = 0;
+  for (const auto& c : cands) {
+    // None collides with the mapped cloud (checked independently of the search's point slab).
+    std::vector<Eigen::Vector3f> pts;
+    const Eigen::Isometry3d T_hand_world = c.T_world_hand.inverse();
+    for (const auto& q : s.cloud.points)
+      pts.push_back((T_hand_world * q.cast<double>()).cast<float>());
+    const HandCheck h = check_hand(pts, s.g, p.palm_thickness);
+    EXPECT_FALSE(h.collides);
+    EXPECT_GE(h.closing, p.min_closing_points);
+    EXPECT_TRUE(c.T_world_hand.linear().isUnitary(1e-6));
+    // GPD keeps every collision-free hand (the classifier judges them). Those its geometric test
+    // labels antipodal must close across a pair of opposite box faces — the closing axis along a
+    // face normal within the 20° cone — on the box's 4 cm width (sideways) or its 6 cm height.
+    ++on_box;
+    if (!c.antipodal) continue;
+    ++antipodal;
+    const Eigen::Vector3d y = c.T_world_hand.linear().col(1);
+    const double best = std::max({std::fabs(y.x()), std::fabs(y.y()), std::fabs(y.z())});
+    EXPECT_GT(best, std::cos(20.0 * M_PI / 180)) << "closing axis " << y.transpose();
+    // Closing within 5° of a horizontal face normal: the width is the box's 4 cm.
+    if (best > std::cos(5.0 * M_PI / 180) && std::fabs(y.z()) < 0.1) {
+      ++aligned;
+      EXPECT_NEAR(c.width, 0.04, 0.007) << "closing " << y.transpose();
+    }
+  }
+  EXPECT_GT(antipodal, 10);
+  EXPECT_GT(aligned, 3);
+  EXPECT_LT(antipodal, on_box);  // the label discriminates: diagonal pinches are not antipodal
+}
+
+TEST(Candidates, SameSeedSameCandidatesWhateverTheThreads) {
+  Scene s({kBox}, {synthetic::rig_camera(0)});
+  CandidateParams p1, p2;
+  p1.num_samples = p2.num_samples = 200;
+  p1.threads = 1;
+  p2.threads = 2;
+  Rng a(9), b(9);
+  const auto c1 = generate_candidates(s.cloud, *s.map, s.views, s.g, p1, a);
+  const auto c2 = generate_candidates(s.cloud, *s.map, s.views, s.g, p2, b);
+  ASSERT_EQ(c1.size(), c2.size());
+  for (size_t i = 0; i < c1.size(); ++i)
+    EXPECT_TRUE(c1[i].T_world_hand.isApprox(c2[i].T_world_hand, 0.0));
+}
+
+TEST(VisibilityFilter, AFingerInTheOccludedRegionIsRemoved) {
+  // A 4 x 4 x 12 cm box and one camera on the +x side, 0.45 m up: behind the box's -x face,
+  // everything below ~10 cm is hidden (by hand: the ray to (-0.0485, 0, z) meets the box for
+  // z < 0.103).
+  const Box tall{{-0.02, -0.02, 0.0}, {0.02, 0.02, 0.12}};
+  const Eigen::Isometry3d cam = synthetic::look_at({0.55, 0.0, 0.45}, {0, 0, 0.04});
+  Scene s({tall}, {cam});
+  const GripperGeometry& g = s.g;
+  auto hand = [](const Eigen::Vector3d& x, const Eigen::Vector3d& y, const Eigen::Vector3d& palm) {
+    GraspCandidate c;
+    c.T_world_hand.linear().col(0) = x;
+    c.T_world_hand.linear().col(1) = y;
+    c.T_world_hand.linear().col(2) = x.cross(y);
+    c.T_world_hand.translation() = palm;
+    return c;
+  };
+  // From the +y side at 6 cm height, closing along x: finger 1 goes behind the box.
+  const GraspCandidate side = hand({0, -1, 0}, {1, 0, 0}, {0, 0.03, 0.06});
+  // From above, closing along y: both fingers beside the box's top, in view.
+  const GraspCandidate top = hand({0, 0, -1}, {0, 1, 0}, {0, 0, 0.12 + g.depth - 0.03});
+  const KeyPoints ks = key_points(side, g);
+  ASSERT_NEAR(ks.finger1.x(), -(g.max_aperture / 2 + g.finger_width / 2), 1e-9);
+  EXPECT_EQ(s.map->state(ks.finger1.cast<float>()), OccupancyMap::State::Unknown);
+  EXPECT_NE(check_key_points(side, *s.map, g), KeyPointVerdict::Pass);
+  const GraspImages is = grasp_images(side, *s.map, g), it = grasp_images(top, *s.map, g);
+  EXPECT_GT(is.n_gripper, 0);
+  EXPECT_LT(is.visibility(), 0.9);
+  EXPECT_GT(it.visibility(), is.visibility());
+  FilterReport rep;
+  const auto kept = filter_by_visibility({side, top}, *s.map, g, VisibilityParams{}, &rep);
+  EXPECT_EQ(rep.input, 2);
+  for (const auto& c : kept) EXPECT_FALSE(c.T_world_hand.isApprox(side.T_world_hand));
+  EXPECT_EQ(rep.removed_palm_not_visible + rep.removed_palm_too_close + rep.removed_finger +
+                rep.removed_visibility + rep.output,
+            2);
+}
+
+TEST(VisibilityFilter, GraspImagesShowTheObjectBetweenTheFingers) {
+  Scene s({kBox}, {synthetic::rig_camera(0), synthetic::rig_camera(1)});
+  GraspCandidate c;
+  const Eigen::Vector3d x(0, 0, -1), y(0, 1, 0);
+  c.T_world_hand.linear().col(0) = x;
+  c.T_world_hand.linear().col(1) = y;
+  c.T_world_hand.linear().col(2) = x.cross(y);
+  c.T_world_hand.translation() = Eigen::Vector3d(0, 0, 0.06 + s.g.depth - 0.03);
+  const GraspImages im = grasp_images(c, *s.map, s.g);
+  // The box (4 cm) spans the middle columns of the 60-pixel, 109 mm wide image: about 22 columns,
+  // only in the rows below the box top (the last 30 mm of the 60 mm fingers: rows 30..59).
+  const int N = im.size;
+  int cols_lo = N, cols_hi = -1, rows_lo = N;
+  for (int r = 0; r < N; ++r)
+    for (int col = 0; col < N; ++col)
+      if (im.object[r * N + col]) {
+        cols_lo = std::min(cols_lo, col);
+        cols_hi = std::max(cols_hi, col);
+        rows_lo = std::min(rows_lo, r);
+      }
+  const double px = s.g.outer_diameter() / N;
+  EXPECT_NEAR((cols_hi - cols_lo + 1) * px, 0.04, 0.008);
+  EXPECT_NEAR(rows_lo * s.g.depth / N, 0.03, 0.005);
+  // Nothing swept overlaps the object, and the swept area is on both sides of it.
+  for (int i = 0; i < N * N; ++i) EXPECT_FALSE(im.gripper[i] && im.object[i]);
+  EXPECT_TRUE(im.gripper[30 * N + 2] && im.gripper[30 * N + N - 3]);
+}
