@@ -13,9 +13,13 @@
 #include <vector>
 
 #include "vgrasp/core/cloud.h"
+#include "vgrasp/core/completeness.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/frame_io.h"
 #include "vgrasp/core/pcd_io.h"
+#include "vgrasp/core/perception.h"
+#include "vgrasp/core/pictures.h"
+#include "vgrasp/core/random.h"
 #include "vgrasp/sim/depth_camera.h"
 #include "vgrasp/sim/egl_context.h"
 #include "vgrasp/sim/object_pool.h"
@@ -32,6 +36,8 @@ const char* kUsage = R"(usage: vgrasp <command> [options]
 
 commands:
   render   build a scene from a seed, render its cameras, write images, clouds and camera JSON
+  perceive build a scene, observe it and run steps I-V (v-cloud, map, candidates, filters);
+           print completeness and candidate counts, write the map and Fig. 4/9/10-style pictures
   scenes   list the scene files shipped in scenes/
 
 render options:
@@ -42,13 +48,18 @@ render options:
   --no-noise          ideal depth (no D435 noise model)
   --objects a,b,c     place these pool objects instead of a random draw
   --dump-mjcf FILE    also write the composed MuJoCo model
+
+perceive options: --scene, --seed, --cameras, --out, --no-noise as above, and
+  --samples N         candidates sampled (paper §4.1: 2000)                (default 2000)
+  --reference         no v-cloud filters (the reference method's candidate set)
 )";
 
 struct Args {
   std::string cmd, scene = "steps", out = "out/render", dump;
   uint64_t seed = 1;
   int cameras = 0;
-  bool noise = true;
+  bool noise = true, reference = false;
+  int samples = 2000;
   std::vector<std::string> objects;
 };
 
@@ -186,6 +197,90 @@ int cmd_render(const Args& a) {
   return 0;
 }
 
+int cmd_perceive(const Args& a) {
+  sim::SceneConfig cfg = sim::load_scene(scene_path(a.scene));
+  if (a.cameras > 0) sim::use_cameras(cfg, a.cameras);
+  if (!a.noise) cfg.noise.enabled = false;
+  const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+  sim::WorldOptions opt;
+  opt.object_names = a.objects;
+  sim::World world(cfg, pool, a.seed, opt);
+  sim::WorldOptions empty_opt;
+  empty_opt.num_objects = 0;  // the same field without objects (same seed: same background)
+  sim::World empty(cfg, pool, a.seed, empty_opt);
+  sim::EglContext egl;
+  sim::SimBackend backend(world, egl), empty_backend(empty, egl);
+  const bench::Observation obs = backend.observe();
+  const bench::Observation obs_empty = empty_backend.observe();
+  CompletenessGrid grid;
+  grid.volume = Workspace{{-cfg.field.x() / 2, -cfg.field.y() / 2, 0.0},
+                          {cfg.field.x() / 2, cfg.field.y() / 2, 0.2}};
+  const Completeness P = completeness(obs.frames, obs_empty.frames, grid);
+
+  PerceptionParams pp;
+  pp.candidates.num_samples = a.samples;
+  pp.apply_visibility_filters = !a.reference;
+  Rng rng(a.seed, 7);
+  const PerceptionResult res = perceive(obs.frames, pp, rng);
+  const auto& r = res.report;
+  std::printf("vgrasp perceive — scene '%s', seed %llu, %zu camera(s), %s\n", cfg.name.c_str(),
+              static_cast<unsigned long long>(a.seed), cfg.cameras.size(),
+              a.reference ? "reference (no v-cloud filters)" : "v-cloud filters");
+  std::printf("completeness P = N_object / N_scene = %zu / %zu = %.1f %%   (paper eq. 3)\n",
+              P.n_object, P.n_scene, 100 * P.p);
+  std::printf(
+      "step I-III: %zu cloud points, %zu v-cloud points -> map %zu occupied / %zu free voxels  "
+      "%.1f ms\n",
+      r.cloud_points, r.vcloud_points, r.mapped_cloud, r.mapped_vcloud, 1000 * r.seconds_map);
+  std::printf("step IV:    %d samples, %d framed, %d candidates  %.1f ms\n",
+              r.candidate_stats.samples, r.candidate_stats.frames_estimated, r.candidates,
+              1000 * r.seconds_candidates);
+  if (!a.reference) {
+    const auto& f = r.filters;
+    std::printf(
+        "step V:     key points remove %d (palm not in v-cloud %d, palm within 2r %d, finger %d), "
+        "V_g < %.2f removes %d  %.1f ms\n",
+        f.removed_palm_not_visible + f.removed_palm_too_close + f.removed_finger,
+        f.removed_palm_not_visible, f.removed_palm_too_close, f.removed_finger,
+        pp.visibility.min_visibility, f.removed_visibility, 1000 * r.seconds_filters);
+  }
+  std::printf(
+      "survive to the classifier: %d of %d = %.1f %%   (paper §4.6: 6.6-7.4 %% with the proposed "
+      "method)\n",
+      r.survivors, r.candidates, 100 * r.survive_share());
+  std::printf("total steps I-V: %.1f ms\n", 1000 * r.seconds_total);
+
+  fs::create_directories(a.out);
+  const fs::path out(a.out);
+  res.map->write_bt((out / "map.bt").string());
+  write_pcd((out / "mapped_cloud.pcd").string(), res.mapped_cloud);
+  write_pcd((out / "mapped_vcloud.pcd").string(), res.map->mapped_vcloud());
+  write_vcloud_picture((out / "fig4_vcloud.png").string(), *res.map);
+  const auto& pick = !res.survivors.empty()   ? res.survivors.front()
+                     : res.candidates.empty() ? GraspCandidate{}
+                                              : res.candidates.front();
+  if (!res.candidates.empty()) {
+    write_keypoint_picture((out / "fig9_keypoints.png").string(), pick, *res.map, pp.gripper);
+    write_grasp_images_picture((out / "fig10_grasp_images.png").string(),
+                               grasp_images(pick, *res.map, pp.gripper));
+    // Also a removed one, for contrast, if any.
+    for (const auto& c : res.candidates)
+      if (check_key_points(c, *res.map, pp.gripper) != KeyPointVerdict::Pass) {
+        write_keypoint_picture((out / "fig9_keypoints_removed.png").string(), c, *res.map,
+                               pp.gripper);
+        write_grasp_images_picture((out / "fig10_grasp_images_removed.png").string(),
+                                   grasp_images(c, *res.map, pp.gripper));
+        break;
+      }
+  }
+  std::printf(
+      "wrote %s/{map.bt, mapped_cloud.pcd, mapped_vcloud.pcd, fig4_vcloud.png, "
+      "fig9_keypoints*.png, "
+      "fig10_grasp_images*.png}\n",
+      a.out.c_str());
+  return 0;
+}
+
 int cmd_scenes() {
   for (const auto& e : fs::directory_iterator(fs::path(VGRASP_SOURCE_DIR) / "scenes"))
     if (e.path().extension() == ".yaml" && e.path().stem().string().rfind("rig", 0) != 0)
@@ -200,6 +295,7 @@ int main(int argc, char** argv) {
     const Args a = parse(argc, argv);
     if (a.cmd == "render") return cmd_render(a);
     if (a.cmd == "scenes") return cmd_scenes();
+    if (a.cmd == "perceive") return cmd_perceive(a);
     if (a.cmd == "-h" || a.cmd == "--help" || a.cmd == "help") {
       std::cout << kUsage;
       return 0;

@@ -42,8 +42,10 @@ struct OccupancyMap::Impl {
   double inv;
   Eigen::Vector3i lo, n;  // grid origin (absolute voxel index) and size
   float hit, miss, lmin, lmax;
-  // DenseGrid fusion: log-odds per voxel, NaN = never observed.
+  // DenseGrid fusion: log-odds per voxel, NaN = never observed; and the resulting state per voxel
+  // (0 unknown, 1 occupied, 2 free), a quarter of the memory for the filters' many lookups.
   std::vector<float> logodds;
+  std::vector<uint8_t> states;
   // OcTreeNodes fusion: the classic per-node OctoMap update.
   std::unique_ptr<FusionTree> tree;
   // Per-frame scratch: which voxels this frame hits / marks free (bitmaps over the grid).
@@ -58,9 +60,10 @@ struct OccupancyMap::Impl {
     lmin = logit(p.clamp_min);
     lmax = logit(p.clamp_max);
     const size_t cells = size();
-    if (p.fusion == MapParams::Fusion::DenseGrid)
+    if (p.fusion == MapParams::Fusion::DenseGrid) {
       logodds.assign(cells, std::numeric_limits<float>::quiet_NaN());
-    else {
+      states.assign(cells, 0);
+    } else {
       tree = std::make_unique<FusionTree>(p.resolution);
       configure(*tree);
     }
@@ -117,6 +120,7 @@ struct OccupancyMap::Impl {
         float& L = logodds[c];
         // OctoMap's updateNodeLogOdds: a new node starts at 0 (p = 0.5), add, then clamp.
         L = std::clamp((L == L ? L : 0.f) + delta, lmin, lmax);
+        states[c] = L > 0.f ? 1 : L < 0.f ? 2 : 0;
       }
     };
     for (size_t w = 0; w < occ_bits.size(); ++w) {
@@ -181,11 +185,12 @@ OccupancyMap::OccupancyMap(const MapParams& p, const Workspace& ws) {
 }
 OccupancyMap::~OccupancyMap() = default;
 
-FrameInsertStats OccupancyMap::insert_frame(const Frame& f, const Patterns& patterns, double d) {
+FrameInsertStats OccupancyMap::insert_frame(const Frame& f, const Patterns& patterns, double d,
+                                            int max_gap) {
   validate(f, "frame '" + f.camera + "'");
   auto& I = *impl_;
   FrameInsertStats st;
-  const std::vector<PointType> types = classify_points(f, d);
+  const std::vector<PointType> types = classify_points(f, d, max_gap);
   const auto& K = f.K;
   const Eigen::Matrix3f R = f.T_world_cam.linear().cast<float>();
   const Eigen::Vector3f t = f.T_world_cam.translation().cast<float>();
@@ -222,7 +227,9 @@ void OccupancyMap::insert(const std::vector<Eigen::Vector3f>& occupied,
 Eigen::Vector3i OccupancyMap::index_of(const Eigen::Vector3f& p) const { return impl_->index(p); }
 
 OccupancyMap::State OccupancyMap::state_at(const Eigen::Vector3i& k) const {
-  const float L = impl_->log_odds(impl_->cell(k), k);
+  const long c = impl_->cell(k);
+  if (!impl_->tree) return c < 0 ? State::Unknown : static_cast<State>(impl_->states[c]);
+  const float L = impl_->log_odds(c, k);
   return L > 0.f ? State::Occupied : L < 0.f ? State::Free : State::Unknown;  // NaN: unknown
 }
 
@@ -239,6 +246,15 @@ double OccupancyMap::probability(const Eigen::Vector3f& p) const {
 
 Cloud OccupancyMap::mapped_cloud() const { return impl_->leaves(true); }
 Cloud OccupancyMap::mapped_vcloud() const { return impl_->leaves(false); }
+std::pair<size_t, size_t> OccupancyMap::counts() const {
+  size_t occ = 0, fre = 0;
+  impl_->for_each_known([&](const Eigen::Vector3i&, float L) {
+    occ += L > 0.f;
+    fre += L < 0.f;
+  });
+  return {occ, fre};
+}
+
 size_t OccupancyMap::known_voxels() const {
   size_t c = 0;
   impl_->for_each_known([&](const Eigen::Vector3i&, float) { ++c; });

@@ -50,22 +50,27 @@ GraspImages grasp_images(const GraspCandidate& c, const OccupancyMap& map, const
   im.vcloud.assign(im.object.size(), 0);
   const double outer = g.outer_diameter(), r = map.resolution();
   const int nz = std::max(1, static_cast<int>(std::ceil(g.height / r)));
-  // Sample each pixel's column through the hand slab at the map resolution.
-  for (int row = 0; row < N; ++row) {
-    const double x = (row + 0.5) * g.depth / N;
+  // Sample each pixel's column through the hand slab at the map resolution (positions stepped
+  // incrementally; a column stops once it has seen both the object and free space).
+  const Eigen::Matrix3d R = c.T_world_hand.linear();
+  const Eigen::Vector3d o = c.T_world_hand.translation();
+  const Eigen::Vector3d dx = R.col(0) * (g.depth / N), dy = R.col(1) * (outer / N),
+                        dz = R.col(2) * (g.height / nz);
+  const Eigen::Vector3d p00 =
+      o + R * Eigen::Vector3d(0.5 * g.depth / N, -outer / 2 + 0.5 * outer / N,
+                              -g.height / 2 + 0.5 * g.height / nz);
+  for (int row = 0; row < N; ++row)
     for (int col = 0; col < N; ++col) {
-      const double y = -outer / 2 + (col + 0.5) * outer / N;
+      const Eigen::Vector3d base = p00 + row * dx + col * dy;
       bool obj = false, free = false;
-      for (int k = 0; k < nz; ++k) {
-        const double z = -g.height / 2 + (k + 0.5) * g.height / nz;
-        const State s = map.state((c.T_world_hand * Eigen::Vector3d(x, y, z)).cast<float>());
+      for (int k = 0; k < nz && !(obj && free); ++k) {
+        const State s = map.state_at(map.index_of((base + k * dz).cast<float>()));
         obj |= s == State::Occupied;
         free |= s == State::Free;
       }
       im.object[row * N + col] = obj;
       im.vcloud[row * N + col] = free;
     }
-  }
   // The fingers start open (their inner faces at ±aperture/2) and close until they touch what lies
   // between them: finger 1 sweeps from -outer/2 to the nearest object pixel on its side, finger 2
   // likewise; the object itself is not swept.

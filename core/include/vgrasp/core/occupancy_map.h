@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vgrasp/core/cloud.h"
@@ -56,17 +57,19 @@ class OccupancyMap {
   OccupancyMap& operator=(const OccupancyMap&) = delete;
 
   // Steps II + III for one frame: types its pixels, generates its v-cloud, updates the map.
-  FrameInsertStats insert_frame(const Frame& f, const Patterns& patterns, double depth_threshold);
+  FrameInsertStats insert_frame(const Frame& f, const Patterns& patterns, double depth_threshold,
+                                int max_gap = kDefaultMaxGap);
   // The same update from explicit point lists (world frame), as one frame.
   void insert(const std::vector<Eigen::Vector3f>& occupied,
               const std::vector<Eigen::Vector3f>& free);
 
-  enum class State : uint8_t { Unknown, Occupied, Free };
+  enum class State : uint8_t { Unknown = 0, Occupied = 1, Free = 2 };
   State state(const Eigen::Vector3f& p) const;
   double probability(const Eigen::Vector3f& p) const;  // NaN where unknown or outside
   Cloud mapped_cloud() const;                          // voxel centres, p > 0.5
   Cloud mapped_vcloud() const;                         // voxel centres, p < 0.5
   size_t known_voxels() const;                         // voxels some frame observed (p != unknown)
+  std::pair<size_t, size_t> counts() const;            // (mapped cloud, mapped v-cloud) voxels
   // Fast queries for the filters: the voxel index of a point (OctoMap's key minus 2^15) and the
   // state of a voxel by index.
   Eigen::Vector3i index_of(const Eigen::Vector3f& p) const;

@@ -1,0 +1,143 @@
+#include "vgrasp/core/pictures.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstdio>
+
+#include "vgrasp/core/atomic_file.h"
+#include "vgrasp/core/error.h"
+
+namespace vgrasp {
+
+namespace {
+
+void save(const std::string& path, const cv::Mat& img) {
+  std::vector<uint8_t> buf;
+  if (!cv::imencode(".png", img, buf)) throw Error(path + ": PNG encoding failed");
+  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
+}
+
+// A 256-entry colour ramp, made once per picture.
+struct Ramp {
+  cv::Mat lut;
+  Ramp() {
+    cv::Mat grey(1, 256, CV_8UC1);
+    for (int i = 0; i < 256; ++i) grey.at<uint8_t>(0, i) = static_cast<uint8_t>(i);
+    cv::applyColorMap(grey, lut, cv::COLORMAP_TURBO);
+  }
+  cv::Vec3b operator()(double t) const {
+    return lut.at<cv::Vec3b>(0, static_cast<int>(255 * std::clamp(t, 0.0, 1.0)));
+  }
+};
+
+}  // namespace
+
+void write_vcloud_picture(const std::string& path, const OccupancyMap& map) {
+  const Workspace& w = map.workspace();
+  const int S = 500;
+  const double sx = S / (w.max.x() - w.min.x()), sy = S / (w.max.y() - w.min.y()),
+               sz = S / (w.max.z() - w.min.z());
+  const double s_side = std::min(sx, sz);
+  cv::Mat side(S, S, CV_8UC3, cv::Scalar(0, 0, 0)), top(S, S, CV_8UC3, cv::Scalar(0, 0, 0));
+  cv::Mat side_depth(S, S, CV_32F, cv::Scalar(1e9)), top_depth(S, S, CV_32F, cv::Scalar(-1e9));
+  const Cloud vc = map.mapped_vcloud(), oc = map.mapped_cloud();
+  auto plot = [&](const Eigen::Vector3f& p, const cv::Vec3b& col, bool cloud) {
+    const int u = static_cast<int>((p.x() - w.min.x()) * sx);
+    const int vt = static_cast<int>((w.max.y() - p.y()) * sy);
+    const int vs = S - 1 - static_cast<int>((p.z() - w.min.z()) * s_side);
+    // Side view looks along +y: nearer = smaller y. Top view looks down: nearer = larger z.
+    // Cloud points win ties so the objects show through their own v-cloud shell.
+    if (u >= 0 && u < S && vs >= 0 && vs < S && (p.y() < side_depth.at<float>(vs, u) || cloud)) {
+      if (cloud || p.y() < side_depth.at<float>(vs, u)) side.at<cv::Vec3b>(vs, u) = col;
+      side_depth.at<float>(vs, u) = std::min(side_depth.at<float>(vs, u), p.y());
+    }
+    if (u >= 0 && u < S && vt >= 0 && vt < S && (p.z() > top_depth.at<float>(vt, u) || cloud)) {
+      top.at<cv::Vec3b>(vt, u) = col;
+      top_depth.at<float>(vt, u) = std::max(top_depth.at<float>(vt, u), p.z());
+    }
+  };
+  for (const auto& p : vc.points) plot(p, cv::Vec3b(235, 235, 235), false);
+  const Ramp ramp;
+  for (const auto& p : oc.points) plot(p, ramp(p.z() / 0.15), true);
+  cv::Mat both;
+  cv::hconcat(side, top, both);
+  cv::putText(both, "(a) side", {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 200, 255}, 1);
+  cv::putText(both, "(b) top", {S + 8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 200, 255}, 1);
+  save(path, both);
+}
+
+void write_keypoint_picture(const std::string& path, const GraspCandidate& c,
+                            const OccupancyMap& map, const GripperGeometry& g) {
+  const int S = 400;
+  const double span = 0.2, px = S / span;  // 20 cm around the hand
+  cv::Mat img(S, S, CV_8UC3, cv::Scalar(0, 0, 0));
+  const Eigen::Isometry3d T_hand_world = c.T_world_hand.inverse();
+  // Hand frame: x approach drawn upwards from the palm near the bottom, y to the right.
+  auto to_px = [&](double x, double y) {
+    return cv::Point(static_cast<int>(S / 2 + y * px), static_cast<int>(S * 0.8 - x * px));
+  };
+  const double r = map.resolution();
+  for (int pass = 0; pass < 2; ++pass) {
+    const Cloud cl = pass == 0 ? map.mapped_vcloud() : map.mapped_cloud();
+    const cv::Scalar colour = pass == 0 ? cv::Scalar(110, 110, 110) : cv::Scalar(0, 220, 255);
+    for (const auto& p : cl.points) {
+      const Eigen::Vector3d q = T_hand_world * p.cast<double>();
+      if (std::fabs(q.z()) > g.height / 2 + r) continue;
+      const cv::Point a = to_px(q.x(), q.y());
+      if (a.x < 0 || a.y < 0 || a.x >= S || a.y >= S) continue;
+      cv::circle(img, a, 1, colour, -1);
+    }
+  }
+  const double ha = g.max_aperture / 2, fw = g.finger_width;
+  cv::rectangle(img, to_px(g.depth, -ha - fw), to_px(0, -ha), {255, 255, 255}, 1);
+  cv::rectangle(img, to_px(g.depth, ha), to_px(0, ha + fw), {255, 255, 255}, 1);
+  cv::rectangle(img, to_px(0, -ha - fw), to_px(-0.01, ha + fw), {255, 255, 255}, 1);
+  const KeyPoints k = key_points(c, g);
+  auto mark = [&](const Eigen::Vector3d& w, const cv::Scalar& col) {
+    const Eigen::Vector3d q = T_hand_world * w;
+    const bool covered = map.state(w.cast<float>()) == OccupancyMap::State::Free;
+    cv::circle(img, to_px(q.x(), q.y()), 6, col, covered ? -1 : 2);
+  };
+  mark(k.palm, {255, 80, 0});
+  mark(k.finger1, {0, 0, 255});
+  mark(k.finger2, {0, 0, 255});
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%s  width %.1f mm",
+                check_key_points(c, map, g) == KeyPointVerdict::Pass ? "key points covered"
+                                                                     : "key point uncovered",
+                1000 * c.width);
+  cv::putText(img, buf, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1);
+  save(path, img);
+}
+
+void write_grasp_images_picture(const std::string& path, const GraspImages& im) {
+  const int N = im.size, Z = 4, S = N * Z;
+  cv::Mat a(S, S, CV_8UC3), b(S, S, CV_8UC3), c(S, S, CV_8UC3);
+  for (int row = 0; row < N; ++row)
+    for (int col = 0; col < N; ++col) {
+      // Row 0 is the palm; draw the fingertips at the top, as the paper's figure.
+      const int i = row * N + col;
+      const cv::Rect rc(col * Z, (N - 1 - row) * Z, Z, Z);
+      a(rc).setTo(im.object[i] ? cv::Scalar(255, 255, 255) : cv::Scalar(0, 0, 0));
+      b(rc).setTo(im.gripper[i]  ? cv::Scalar(0, 200, 0)
+                  : im.object[i] ? cv::Scalar(255, 255, 255)
+                                 : cv::Scalar(0, 0, 0));
+      const bool v = im.vcloud[i], gr = im.gripper[i];
+      c(rc).setTo(v && gr ? cv::Scalar(0, 200, 0)
+                  : v     ? cv::Scalar(150, 150, 150)
+                  : gr    ? cv::Scalar(0, 0, 220)
+                          : cv::Scalar(0, 0, 0));
+    }
+  cv::Mat all, sep(S, 6, CV_8UC3, cv::Scalar(60, 60, 60));
+  cv::hconcat(std::vector<cv::Mat>{a, sep, b, sep, c}, all);
+  cv::Mat canvas(S + 28, all.cols, CV_8UC3, cv::Scalar(30, 30, 30));
+  all.copyTo(canvas(cv::Rect(0, 28, all.cols, S)));
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "(a) object  (b) swept  (c) v-cloud: V_g = %d / %d = %.2f",
+                im.n_intersection, im.n_gripper, im.visibility());
+  cv::putText(canvas, buf, {6, 19}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1);
+  save(path, canvas);
+}
+
+}  // namespace vgrasp
