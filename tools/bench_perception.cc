@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "vgrasp/core/occupancy_map.h"
+#include "vgrasp/core/perception.h"
 #include "vgrasp/core/point_types.h"
 #include "vgrasp/core/vcloud.h"
 #include "vgrasp/sim/depth_camera.h"
@@ -81,5 +82,35 @@ int main(int argc, char** argv) {
   std::printf(
       "all       median v-cloud+mapping %.1f ms per frame, ray insertion %.0f ms: %.0fx faster\n",
       median(all_map), median(all_ray), median(all_ray) / median(all_map));
+
+  // Steps I-V end to end (perceive), N = 2000, per scene and camera count.
+  std::printf("\nsteps I-V with N = 2000 (medians over %d rounds):\n", reps);
+  std::printf("%-9s %4s %9s %10s %10s %10s %10s %8s %8s\n", "scene", "cams", "map", "candidates",
+              "filters", "total", "cands", "survive", "share");
+  for (const char* name : {"steps", "pillars", "tabletop"})
+    for (int cams : {1, 2}) {
+      sim::SceneConfig cfg = sim::load_scene(scenes + name + ".yaml");
+      sim::use_cameras(cfg, cams);
+      const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+      std::vector<double> tm, tc, tf, tt, nc, ns;
+      for (int i = 0; i < reps; ++i) {
+        sim::World world(cfg, pool, static_cast<uint64_t>(300 + i));
+        sim::SimBackend be(world, egl);
+        const auto obs = be.observe();
+        PerceptionParams pp;
+        Rng rng(300 + i, 7);
+        const PerceptionResult res = perceive(obs.frames, pp, rng);
+        const auto& r = res.report;
+        tm.push_back(1000 * r.seconds_map);
+        tc.push_back(1000 * r.seconds_candidates);
+        tf.push_back(1000 * r.seconds_filters);
+        tt.push_back(1000 * r.seconds_total);
+        nc.push_back(r.candidates);
+        ns.push_back(r.survivors);
+      }
+      std::printf("%-9s %4d %6.1f ms %7.1f ms %7.1f ms %7.1f ms %10.0f %8.0f %7.1f%%\n", name, cams,
+                  median(tm), median(tc), median(tf), median(tt), median(nc), median(ns),
+                  100 * median(ns) / median(nc));
+    }
   return 0;
 }

@@ -232,9 +232,12 @@ int cmd_perceive(const Args& a) {
       "step I-III: %zu cloud points, %zu v-cloud points -> map %zu occupied / %zu free voxels  "
       "%.1f ms\n",
       r.cloud_points, r.vcloud_points, r.mapped_cloud, r.mapped_vcloud, 1000 * r.seconds_map);
-  std::printf("step IV:    %d samples, %d framed, %d candidates  %.1f ms\n",
-              r.candidate_stats.samples, r.candidate_stats.frames_estimated, r.candidates,
-              1000 * r.seconds_candidates);
+  std::printf(
+      "step IV:    %d samples, %d framed, %d candidates  %.1f ms (normals %.1f, hand search "
+      "%.1f)\n",
+      r.candidate_stats.samples, r.candidate_stats.frames_estimated, r.candidates,
+      1000 * r.seconds_candidates, 1000 * r.candidate_stats.seconds_normals,
+      1000 * r.candidate_stats.seconds_search);
   if (!a.reference) {
     const auto& f = r.filters;
     std::printf(

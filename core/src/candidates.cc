@@ -35,31 +35,34 @@ void parallel_for(int n, int threads, F&& f) {
 }  // namespace
 
 HandCheck check_hand(const std::vector<Eigen::Vector3f>& pts, const GripperGeometry& g,
-                     double palm_thickness) {
+                     double palm_thickness, double x0, double c0) {
   HandCheck h;
   const float half = static_cast<float>(g.max_aperture / 2),
               fw = static_cast<float>(g.finger_width);
   const float depth = static_cast<float>(g.depth), hz = static_cast<float>(g.height / 2);
   const float palm = static_cast<float>(palm_thickness);
-  h.y_min = 1e9;
-  h.y_max = -1e9;
-  for (const auto& p : pts) {
-    if (std::fabs(p.z()) > hz) continue;
-    const float ay = std::fabs(p.y());
-    if (p.x() >= 0.f && p.x() <= depth) {
+  const float fx0 = static_cast<float>(x0), fc0 = static_cast<float>(c0);
+  float y_min = 1e9f, y_max = -1e9f;
+  for (const auto& q : pts) {
+    if (std::fabs(q.z()) > hz) continue;
+    const float px = q.x() - fx0, py = q.y() - fc0;
+    const float ay = std::fabs(py);
+    if (px >= 0.f && px <= depth) {
       if (ay < half) {
         ++h.closing;
-        h.y_min = std::min<double>(h.y_min, p.y());
-        h.y_max = std::max<double>(h.y_max, p.y());
+        y_min = std::min(y_min, py);
+        y_max = std::max(y_max, py);
       } else if (ay <= half + fw) {
         h.collides = true;  // a finger
         return h;
       }
-    } else if (p.x() < 0.f && p.x() >= -palm && ay <= half + fw) {
+    } else if (px < 0.f && px >= -palm && ay <= half + fw) {
       h.collides = true;  // the palm / wrist
       return h;
     }
   }
+  h.y_min = y_min;
+  h.y_max = y_max;
   return h;
 }
 
@@ -89,17 +92,13 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
   eligible.resize(static_cast<size_t>(n));
   st.samples = n;
 
-  // Normals where a Darboux frame or the antipodal test needs them: near samples and in the
-  // closing regions, i.e. everywhere within reach of a sample.
+  // Normals for every point: with N = 2000 samples nearly every point lies within a hand's reach
+  // of one, and marking the few that do not costs more than their normals.
   const double half_ap = g.max_aperture / 2;
   const double reach =
       std::hypot(g.depth + p.palm_thickness + g.init_bite, half_ap + g.finger_width) + 0.005;
-  std::vector<uint8_t> need(P.size(), 0);
-  for (uint32_t s : eligible)
-    grid.radius(P[s], static_cast<float>(g.depth + g.init_bite), [&](uint32_t i) { need[i] = 1; });
-  std::vector<uint32_t> todo;
-  for (uint32_t i = 0; i < P.size(); ++i)
-    if (need[i]) todo.push_back(i);
+  std::vector<uint32_t> todo(P.size());
+  for (uint32_t i = 0; i < P.size(); ++i) todo[i] = i;
   std::vector<Eigen::Vector3f> normal(P.size(), Eigen::Vector3f::Zero());
   const float step2r = static_cast<float>(2 * map.resolution());
   Eigen::Vector3f view_mean = Eigen::Vector3f::Zero();
@@ -157,27 +156,29 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
     // Points of the slab |(q - s) . axis| <= height / 2 within reach, in (-normal, binormal, axis).
     std::vector<Eigen::Vector3f> local;
     std::vector<uint32_t> local_index;
-    grid.radius(s, static_cast<float>(reach), [&](uint32_t j) {
-      const Eigen::Vector3d d = (P[j] - s).cast<double>();
-      const double w = d.dot(axis);
-      if (std::fabs(w) > g.height / 2) return;
-      local.emplace_back(static_cast<float>(-d.dot(nrm)), static_cast<float>(d.dot(binormal)),
-                         static_cast<float>(w));
-      local_index.push_back(j);
-    });
+    grid.slab(s, static_cast<float>(reach), axis.cast<float>(), static_cast<float>(g.height / 2),
+              [&](uint32_t j) {
+                const Eigen::Vector3d d = (P[j] - s).cast<double>();
+                local.emplace_back(static_cast<float>(-d.dot(nrm)),
+                                   static_cast<float>(d.dot(binormal)),
+                                   static_cast<float>(d.dot(axis)));
+                local_index.push_back(j);
+              });
     std::vector<Eigen::Vector3f> hand_pts(local.size());
     for (int oi = 0; oi < p.num_orientations; ++oi) {
       // GPD: orientations from -90° in steps of 180° / num_orientations about the curvature axis.
       const double th = -M_PI / 2 + M_PI * oi / p.num_orientations;
       const double c = std::cos(th), sn = std::sin(th);
       // Hand x (approach) and y (closing) in the (-normal, binormal) plane, z along the axis.
-      auto to_hand = [&](double x0, double c0) {
-        for (size_t k = 0; k < local.size(); ++k) {
-          const auto& q = local[k];
-          const double hx = c * q.x() + sn * q.y(), hy = -sn * q.x() + c * q.y();
-          hand_pts[k] =
-              Eigen::Vector3f(static_cast<float>(hx - x0), static_cast<float>(hy - c0), q.z());
-        }
+      // The points in this orientation's hand axes, relative to the sample; placements only
+      // shift them (x0 along the approach, c0 sideways), so they are rotated once.
+      for (size_t k = 0; k < local.size(); ++k) {
+        const auto& q = local[k];
+        hand_pts[k] = Eigen::Vector3f(static_cast<float>(c * q.x() + sn * q.y()),
+                                      static_cast<float>(-sn * q.x() + c * q.y()), q.z());
+      }
+      auto check = [&](double x0, double c0) {
+        return check_hand(hand_pts, g, p.palm_thickness, x0, c0);
       };
       // Fingertips start init_bite past the sample; try lateral placements; keep the middle valid.
       double x_b = g.init_bite - g.depth;
@@ -186,27 +187,22 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
         const double c0 = p.num_finger_placements == 1
                               ? 0.0
                               : (-half_ap + g.max_aperture * (k + 0.5) / p.num_finger_placements);
-        to_hand(x_b, c0);
-        const HandCheck h = check_hand(hand_pts, g, p.palm_thickness);
+        const HandCheck h = check(x_b, c0);
         if (!h.collides && h.closing >= p.min_closing_points) valid.push_back(c0);
       }
       if (valid.empty()) continue;
       double c0 = valid[valid.size() / 2];
       // Deepen: push the hand forward while it stays collision-free (GPD deepen_hand).
-      HandCheck best;
-      to_hand(x_b, c0);
-      best = check_hand(hand_pts, g, p.palm_thickness);
+      HandCheck best = check(x_b, c0);
       while (x_b + p.deepen_step <= g.init_bite) {
-        to_hand(x_b + p.deepen_step, c0);
-        const HandCheck h = check_hand(hand_pts, g, p.palm_thickness);
+        const HandCheck h = check(x_b + p.deepen_step, c0);
         if (h.collides || h.closing < p.min_closing_points) break;
         x_b += p.deepen_step;
         best = h;
       }
       // Centre the fingers on what lies between them, if that stays free.
       const double shift = 0.5 * (best.y_min + best.y_max);
-      to_hand(x_b, c0 + shift);
-      const HandCheck centred = check_hand(hand_pts, g, p.palm_thickness);
+      const HandCheck centred = check(x_b, c0 + shift);
       if (!centred.collides && centred.closing >= p.min_closing_points) {
         c0 += shift;
         best = centred;
@@ -220,7 +216,6 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
       // each extreme of the closing region whose normals lie inside the friction cone about the
       // closing direction, at least `antipodal_min_points` on each side.
       {
-        to_hand(x_b, c0);
         const float cos_cone = static_cast<float>(std::cos(p.friction_cone));
         const Eigen::Vector3f yf = ay.cast<float>();
         int left = 0, right = 0;

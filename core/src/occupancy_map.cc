@@ -233,6 +233,16 @@ OccupancyMap::State OccupancyMap::state_at(const Eigen::Vector3i& k) const {
   return L > 0.f ? State::Occupied : L < 0.f ? State::Free : State::Unknown;  // NaN: unknown
 }
 
+MapGridView OccupancyMap::grid_view() const {
+  MapGridView v;
+  if (impl_->tree) return v;
+  v.states = impl_->states.data();
+  v.lo = impl_->lo;
+  v.n = impl_->n;
+  v.inv = static_cast<float>(impl_->inv);
+  return v;
+}
+
 OccupancyMap::State OccupancyMap::state(const Eigen::Vector3f& p) const {
   return state_at(index_of(p));
 }

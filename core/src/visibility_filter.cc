@@ -59,12 +59,17 @@ GraspImages grasp_images(const GraspCandidate& c, const OccupancyMap& map, const
   const Eigen::Vector3d p00 =
       o + R * Eigen::Vector3d(0.5 * g.depth / N, -outer / 2 + 0.5 * outer / N,
                               -g.height / 2 + 0.5 * g.height / nz);
+  const MapGridView view = map.grid_view();
+  const Eigen::Vector3f fdx = dx.cast<float>(), fdy = dy.cast<float>(), fdz = dz.cast<float>(),
+                        f00 = p00.cast<float>();
   for (int row = 0; row < N; ++row)
     for (int col = 0; col < N; ++col) {
-      const Eigen::Vector3d base = p00 + row * dx + col * dy;
+      const Eigen::Vector3f base =
+          f00 + static_cast<float>(row) * fdx + static_cast<float>(col) * fdy;
       bool obj = false, free = false;
       for (int k = 0; k < nz && !(obj && free); ++k) {
-        const State s = map.state_at(map.index_of((base + k * dz).cast<float>()));
+        const Eigen::Vector3f q = base + static_cast<float>(k) * fdz;
+        const State s = view.states ? static_cast<State>(view.at(q)) : map.state(q);
         obj |= s == State::Occupied;
         free |= s == State::Free;
       }

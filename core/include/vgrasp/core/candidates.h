@@ -76,7 +76,8 @@ struct HandCheck {
   int closing = 0;
   double y_min = 0, y_max = 0;  // lateral extent of the closing points
 };
+// `x0`, `c0` place the palm at (x0, c0) in the points' frame (default: at its origin).
 HandCheck check_hand(const std::vector<Eigen::Vector3f>& points_in_hand, const GripperGeometry& g,
-                     double palm_thickness);
+                     double palm_thickness, double x0 = 0.0, double c0 = 0.0);
 
 }  // namespace vgrasp

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -48,6 +49,20 @@ struct FrameInsertStats {
   size_t free_voxels = 0;      // unique voxels the frame's v-cloud marks free
 };
 
+// Read-only view of a DenseGrid map's voxel states, for lookups in inner loops (inline, no call).
+struct MapGridView {
+  const uint8_t* states = nullptr;  // 0 unknown, 1 occupied, 2 free; null for the OcTree back end
+  Eigen::Vector3i lo = Eigen::Vector3i::Zero(), n = Eigen::Vector3i::Zero();
+  float inv = 0.f;  // 1 / resolution
+  uint8_t at(const Eigen::Vector3f& p) const {
+    const int x = static_cast<int>(std::floor(p.x() * inv)) - lo.x();
+    const int y = static_cast<int>(std::floor(p.y() * inv)) - lo.y();
+    const int z = static_cast<int>(std::floor(p.z() * inv)) - lo.z();
+    if (x < 0 || y < 0 || z < 0 || x >= n.x() || y >= n.y() || z >= n.z()) return 0;
+    return states[(static_cast<size_t>(z) * n.y() + y) * n.x() + x];
+  }
+};
+
 class OccupancyMap {
  public:
   // `ws` bounds the map (the workspace crop of step I); it must be finite.
@@ -74,6 +89,7 @@ class OccupancyMap {
   // state of a voxel by index.
   Eigen::Vector3i index_of(const Eigen::Vector3f& p) const;
   State state_at(const Eigen::Vector3i& index) const;
+  MapGridView grid_view() const;
   double resolution() const;
   const Workspace& workspace() const;
 

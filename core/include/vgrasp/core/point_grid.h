@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -28,6 +29,40 @@ class PointGrid {
         for (uint32_t k = start_[row + a.x()]; k < start_[row + b.x() + 1]; ++k) {
           const uint32_t i = index_[k];
           if ((pts_[i] - c).squaredNorm() <= r2) f(i);
+        }
+      }
+  }
+  // Calls f(index) for every point within `radius` of `c` and within `half` of the plane through
+  // `c` normal to the unit vector `axis`; cells wholly outside the slab are skipped.
+  template <typename F>
+  void slab(const Eigen::Vector3f& c, float radius, const Eigen::Vector3f& axis, float half,
+            F&& f) const {
+    const float r2 = radius * radius;
+    const float cell = 1.f / inv_, margin = half + 0.8661f * cell;  // half the cell diagonal
+    const Eigen::Vector3i a = cell_of(c - Eigen::Vector3f::Constant(radius)).cwiseMax(0);
+    const Eigen::Vector3i b =
+        cell_of(c + Eigen::Vector3f::Constant(radius)).cwiseMin(n_ - Eigen::Vector3i::Ones());
+    for (int z = a.z(); z <= b.z(); ++z)
+      for (int y = a.y(); y <= b.y(); ++y) {
+        const size_t row = (static_cast<size_t>(z) * n_.y() + y) * n_.x();
+        // Along this row of cells the signed distance to the plane is linear in x: find the
+        // x range whose cells can touch the slab.
+        const Eigen::Vector3f c0 =
+            lo_ + Eigen::Vector3f((a.x() + 0.5f) * cell, (y + 0.5f) * cell, (z + 0.5f) * cell);
+        const float d0 = (c0 - c).dot(axis), dd = cell * axis.x();
+        int x0 = a.x(), x1 = b.x();
+        if (std::fabs(dd) > 1e-9f) {
+          const float t_lo = (-margin - d0) / dd, t_hi = (margin - d0) / dd;
+          x0 = std::max(x0, a.x() + static_cast<int>(std::floor(std::min(t_lo, t_hi))));
+          x1 = std::min(x1, a.x() + static_cast<int>(std::ceil(std::max(t_lo, t_hi))));
+        } else if (std::fabs(d0) > margin) {
+          continue;
+        }
+        if (x0 > x1) continue;
+        for (uint32_t k = start_[row + x0]; k < start_[row + x1 + 1]; ++k) {
+          const uint32_t i = index_[k];
+          const Eigen::Vector3f d = pts_[i] - c;
+          if (d.squaredNorm() <= r2 && std::fabs(d.dot(axis)) <= half) f(i);
         }
       }
   }
