@@ -36,6 +36,7 @@ const char* kUsage = R"(usage: vgrasp <command> [options]
 
 commands:
   render   build a scene from a seed, render its cameras, write images, clouds and camera JSON
+  perception-report  the per-setting table of steps I-V (completeness, filters, survivors)
   perceive build a scene, observe it and run steps I-V (v-cloud, map, candidates, filters);
            print completeness and candidate counts, write the map and Fig. 4/9/10-style pictures
   scenes   list the scene files shipped in scenes/
@@ -52,6 +53,10 @@ render options:
 perceive options: --scene, --seed, --cameras, --out, --no-noise as above, and
   --samples N         candidates sampled (paper §4.1: 2000)                (default 2000)
   --reference         no v-cloud filters (the reference method's candidate set)
+  --completeness-height H  top of the field volume for eq. 3 (m)            (default 0.1)
+
+perception-report: steps I-V on every background x 1 and 2 cameras; prints a Markdown table
+  --rounds K          rounds (seeds --seed .. --seed+K-1) per setting       (default 5)
 )";
 
 struct Args {
@@ -59,7 +64,8 @@ struct Args {
   uint64_t seed = 1;
   int cameras = 0;
   bool noise = true, reference = false;
-  int samples = 2000;
+  int samples = 2000, rounds = 5;
+  double completeness_height = 0.1;
   std::vector<std::string> objects;
 };
 
@@ -99,7 +105,21 @@ Args parse(int argc, char** argv) {
       a.out = val();
     else if (k == "--no-noise")
       a.noise = false;
-    else if (k == "--dump-mjcf")
+    else if (k == "--reference")
+      a.reference = true;
+    else if (k == "--samples") {
+      a.samples = static_cast<int>(integer(val()));
+      if (a.samples <= 0 || a.samples > 100000) throw Error("--samples: expected 1..100000");
+    } else if (k == "--rounds") {
+      a.rounds = static_cast<int>(integer(val()));
+      if (a.rounds <= 0 || a.rounds > 1000) throw Error("--rounds: expected 1..1000");
+    } else if (k == "--completeness-height") {
+      char* end = nullptr;
+      const std::string v = val();
+      a.completeness_height = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end || !(a.completeness_height > 0.01 && a.completeness_height < 1.0))
+        throw Error("--completeness-height: expected metres in (0.01, 1), got '" + v + "'");
+    } else if (k == "--dump-mjcf")
       a.dump = val();
     else if (k == "--objects") {
       std::string v = val(), cur;
@@ -194,6 +214,65 @@ int cmd_render(const Args& a) {
       "wrote %s/{overview.png, <camera>_{depth,depth_colour,segmentation,object_id,rgb}.png, "
       "<camera>_cloud.pcd, <camera>_camera.json}\n",
       a.out.c_str());
+  return 0;
+}
+
+// Paper eq. 3 for a scene: the same seed without objects gives the empty field (same background).
+Completeness scene_completeness(const sim::SceneConfig& cfg, const sim::ObjectPool& pool,
+                                uint64_t seed, const std::vector<Frame>& frames,
+                                const sim::EglContext& egl, double height) {
+  sim::WorldOptions empty_opt;
+  empty_opt.num_objects = 0;
+  sim::World empty(cfg, pool, seed, empty_opt);
+  sim::SimBackend empty_backend(empty, egl);
+  const bench::Observation obs_empty = empty_backend.observe();
+  CompletenessGrid grid;
+  grid.volume = Workspace{{-cfg.field.x() / 2, -cfg.field.y() / 2, 0.0},
+                          {cfg.field.x() / 2, cfg.field.y() / 2, height}};
+  return completeness(frames, obs_empty.frames, grid);
+}
+
+int cmd_report(const Args& a) {
+  // Per setting (background x cameras): completeness, candidates, removals per filter, survivors.
+  sim::EglContext egl;
+  std::printf(
+      "| background | cameras | completeness | candidates | palm not in v-cloud | palm within 2r | "
+      "finger not in "
+      "v-cloud | V_g < 0.9 | reach classifier | share | steps I-V (ms) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const char* name : {"steps", "pillars", "tabletop"})
+    for (int cams : {1, 2}) {
+      sim::SceneConfig cfg = sim::load_scene(scene_path(name));
+      sim::use_cameras(cfg, cams);
+      if (!a.noise) cfg.noise.enabled = false;
+      const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+      double P = 0, nc = 0, r1 = 0, r2 = 0, r3 = 0, r4 = 0, ns = 0, t = 0;
+      for (int i = 0; i < a.rounds; ++i) {
+        const uint64_t seed = a.seed + static_cast<uint64_t>(i);
+        sim::World world(cfg, pool, seed);
+        sim::SimBackend backend(world, egl);
+        const auto obs = backend.observe();
+        P += scene_completeness(cfg, pool, seed, obs.frames, egl, a.completeness_height).p;
+        PerceptionParams pp;
+        pp.candidates.num_samples = a.samples;
+        Rng rng(seed, 7);
+        const PerceptionResult res = perceive(obs.frames, pp, rng);
+        const auto& r = res.report;
+        nc += r.candidates;
+        r1 += r.filters.removed_palm_not_visible;
+        r2 += r.filters.removed_palm_too_close;
+        r3 += r.filters.removed_finger;
+        r4 += r.filters.removed_visibility;
+        ns += r.survivors;
+        t += 1000 * r.seconds_total;
+      }
+      const double k = a.rounds;
+      std::printf(
+          "| %s | %d | %.1f %% | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.1f %% | %.0f |\n",
+          name, cams, 100 * P / k, nc / k, r1 / k, r2 / k, r3 / k, r4 / k, ns / k,
+          nc > 0 ? 100 * ns / nc : 0.0, t / k);
+      std::fflush(stdout);
+    }
   return 0;
 }
 
@@ -299,6 +378,7 @@ int main(int argc, char** argv) {
     if (a.cmd == "render") return cmd_render(a);
     if (a.cmd == "scenes") return cmd_scenes();
     if (a.cmd == "perceive") return cmd_perceive(a);
+    if (a.cmd == "perception-report") return cmd_report(a);
     if (a.cmd == "-h" || a.cmd == "--help" || a.cmd == "help") {
       std::cout << kUsage;
       return 0;

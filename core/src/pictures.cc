@@ -36,34 +36,40 @@ struct Ramp {
 void write_vcloud_picture(const std::string& path, const OccupancyMap& map) {
   const Workspace& w = map.workspace();
   const int S = 500;
-  const double sx = S / (w.max.x() - w.min.x()), sy = S / (w.max.y() - w.min.y()),
-               sz = S / (w.max.z() - w.min.z());
-  const double s_side = std::min(sx, sz);
+  const double scale =
+      S / std::max({w.max.x() - w.min.x(), w.max.y() - w.min.y(), w.max.z() - w.min.z()});
+  const int cell = std::max(1, static_cast<int>(std::ceil(map.resolution() * scale)));
   cv::Mat side(S, S, CV_8UC3, cv::Scalar(0, 0, 0)), top(S, S, CV_8UC3, cv::Scalar(0, 0, 0));
   cv::Mat side_depth(S, S, CV_32F, cv::Scalar(1e9)), top_depth(S, S, CV_32F, cv::Scalar(-1e9));
-  const Cloud vc = map.mapped_vcloud(), oc = map.mapped_cloud();
+  // The v-cloud is a region, drawn first in grey; the cloud is drawn over it, nearest first, so
+  // objects show inside their visible region of interest (black: no camera saw it).
   auto plot = [&](const Eigen::Vector3f& p, const cv::Vec3b& col, bool cloud) {
-    const int u = static_cast<int>((p.x() - w.min.x()) * sx);
-    const int vt = static_cast<int>((w.max.y() - p.y()) * sy);
-    const int vs = S - 1 - static_cast<int>((p.z() - w.min.z()) * s_side);
-    // Side view looks along +y: nearer = smaller y. Top view looks down: nearer = larger z.
-    // Cloud points win ties so the objects show through their own v-cloud shell.
-    if (u >= 0 && u < S && vs >= 0 && vs < S && (p.y() < side_depth.at<float>(vs, u) || cloud)) {
-      if (cloud || p.y() < side_depth.at<float>(vs, u)) side.at<cv::Vec3b>(vs, u) = col;
-      side_depth.at<float>(vs, u) = std::min(side_depth.at<float>(vs, u), p.y());
-    }
-    if (u >= 0 && u < S && vt >= 0 && vt < S && (p.z() > top_depth.at<float>(vt, u) || cloud)) {
-      top.at<cv::Vec3b>(vt, u) = col;
-      top_depth.at<float>(vt, u) = std::max(top_depth.at<float>(vt, u), p.z());
-    }
+    const int u = static_cast<int>((p.x() - w.min.x()) * scale);
+    const int vt = static_cast<int>((w.max.y() - p.y()) * scale);
+    const int vs = S - 1 - static_cast<int>((p.z() - w.min.z()) * scale);
+    for (int dv = 0; dv < cell; ++dv)
+      for (int du = 0; du < cell; ++du) {
+        const int x = u + du;
+        if (x < 0 || x >= S) continue;
+        const int ys = vs - dv, yt = vt + dv;
+        if (ys >= 0 && ys < S && (!cloud || p.y() < side_depth.at<float>(ys, x))) {
+          side.at<cv::Vec3b>(ys, x) = col;
+          if (cloud) side_depth.at<float>(ys, x) = p.y();
+        }
+        if (yt >= 0 && yt < S && (!cloud || p.z() > top_depth.at<float>(yt, x))) {
+          top.at<cv::Vec3b>(yt, x) = col;
+          if (cloud) top_depth.at<float>(yt, x) = p.z();
+        }
+      }
   };
-  for (const auto& p : vc.points) plot(p, cv::Vec3b(235, 235, 235), false);
+  for (const auto& p : map.mapped_vcloud().points) plot(p, cv::Vec3b(170, 170, 170), false);
   const Ramp ramp;
-  for (const auto& p : oc.points) plot(p, ramp(p.z() / 0.15), true);
-  cv::Mat both;
-  cv::hconcat(side, top, both);
-  cv::putText(both, "(a) side", {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 200, 255}, 1);
-  cv::putText(both, "(b) top", {S + 8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 200, 255}, 1);
+  for (const auto& p : map.mapped_cloud().points) plot(p, ramp(0.15 + 0.85 * p.z() / 0.15), true);
+  cv::Mat both, sep(S, 4, CV_8UC3, cv::Scalar(0, 0, 120));
+  cv::hconcat(std::vector<cv::Mat>{side, sep, top}, both);
+  cv::putText(both, "(a) side, looking along +y", {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55,
+              {0, 200, 255}, 1);
+  cv::putText(both, "(b) top", {S + 12, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 200, 255}, 1);
   save(path, both);
 }
 
