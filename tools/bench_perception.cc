@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "vgrasp/core/occupancy_map.h"
 #include "vgrasp/core/perception.h"
 #include "vgrasp/core/point_types.h"
@@ -17,19 +18,8 @@
 #include "vgrasp/sim/world.h"
 
 using namespace vgrasp;
-using clk = std::chrono::steady_clock;
 
-namespace {
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty()      ? 0
-         : v.size() % 2 ? v[v.size() / 2]
-                        : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-double ms_since(clk::time_point a) {
-  return std::chrono::duration<double, std::milli>(clk::now() - a).count();
-}
-}  // namespace
+using namespace vgrasp::benchutil;
 
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 10;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "vgrasp/core/cloud.h"
 #include "vgrasp/sim/depth_camera.h"
 #include "vgrasp/sim/depth_noise.h"
@@ -16,19 +17,8 @@
 
 using namespace vgrasp;
 using namespace vgrasp::sim;
-using clk = std::chrono::steady_clock;
 
-namespace {
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty()      ? 0
-         : v.size() % 2 ? v[v.size() / 2]
-                        : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
-double ms(clk::time_point a, clk::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
-}  // namespace
+using namespace vgrasp::benchutil;
 
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 30;

@@ -9,20 +9,11 @@
 #include <fstream>
 #include <limits>
 
+#include "png_write.h"
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/error.h"
 
 namespace vgrasp {
-
-namespace {
-
-void write_png(const std::string& path, const cv::Mat& img) {
-  std::vector<uint8_t> buf;
-  if (!cv::imencode(".png", img, buf)) throw Error(path + ": PNG encoding failed");
-  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
-}
-
-}  // namespace
 
 void write_depth_png_mm(const std::string& path, const Frame& f) {
   cv::Mat img(f.K.height, f.K.width, CV_16UC1);

@@ -191,21 +191,12 @@ FrameInsertStats OccupancyMap::insert_frame(const Frame& f, const Patterns& patt
   auto& I = *impl_;
   FrameInsertStats st;
   const std::vector<PointType> types = classify_points(f, d, max_gap);
-  const auto& K = f.K;
-  const Eigen::Matrix3f R = f.T_world_cam.linear().cast<float>();
-  const Eigen::Vector3f t = f.T_world_cam.translation().cast<float>();
-  for (int v = 0; v < K.height; ++v)
-    for (int u = 0; u < K.width; ++u) {
-      const size_t i = static_cast<size_t>(v) * K.width + u;
-      // Noise points (Table 1) are isolated flying pixels: neither cloud nor v-cloud.
-      if (types[i] == PointType::Invalid || types[i] == PointType::Noise) continue;
-      const float z = f.depth[i];
-      const Eigen::Vector3f pw =
-          R * Eigen::Vector3f(float((u - K.cx) / K.fx) * z, float((v - K.cy) / K.fy) * z, z) + t;
-      if (!I.ws.contains(pw)) continue;
-      ++st.cloud_points;
-      Impl::set(I.occ_bits, I.cell(I.index(pw)));
-    }
+  for_each_typed_point(
+      f, types, I.ws,
+      [&](const Eigen::Vector3f& pw, const Eigen::Vector3f&, PointType, const Eigen::Matrix3f&) {
+        ++st.cloud_points;
+        Impl::set(I.occ_bits, I.cell(I.index(pw)));
+      });
   if (st.cloud_points == 0)
     throw Error("frame '" + f.camera + "': no valid pixel falls inside the workspace crop");
   for_each_vcloud_point(f, types, patterns, I.ws, [&](const Eigen::Vector3f& q) {

@@ -5,18 +5,13 @@
 
 #include <cstdio>
 
+#include "png_write.h"
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/error.h"
 
 namespace vgrasp {
 
 namespace {
-
-void save(const std::string& path, const cv::Mat& img) {
-  std::vector<uint8_t> buf;
-  if (!cv::imencode(".png", img, buf)) throw Error(path + ": PNG encoding failed");
-  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(buf.data()), buf.size()));
-}
 
 // A 256-entry colour ramp, made once per picture.
 struct Ramp {
@@ -70,7 +65,7 @@ void write_vcloud_picture(const std::string& path, const OccupancyMap& map) {
   cv::putText(both, "(a) side, looking along +y", {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55,
               {0, 200, 255}, 1);
   cv::putText(both, "(b) top", {S + 12, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55, {0, 200, 255}, 1);
-  save(path, both);
+  write_png(path, both);
 }
 
 void write_keypoint_picture(const std::string& path, const GraspCandidate& c,
@@ -114,7 +109,7 @@ void write_keypoint_picture(const std::string& path, const GraspCandidate& c,
                                                                      : "key point uncovered",
                 1000 * c.width);
   cv::putText(img, buf, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1);
-  save(path, img);
+  write_png(path, img);
 }
 
 void write_grasp_images_picture(const std::string& path, const GraspImages& im) {
@@ -143,7 +138,7 @@ void write_grasp_images_picture(const std::string& path, const GraspImages& im) 
   std::snprintf(buf, sizeof buf, "(a) object  (b) swept  (c) v-cloud: V_g = %d / %d = %.2f",
                 im.n_intersection, im.n_gripper, im.visibility());
   cv::putText(canvas, buf, {6, 19}, cv::FONT_HERSHEY_SIMPLEX, 0.5, {255, 255, 255}, 1);
-  save(path, canvas);
+  write_png(path, canvas);
 }
 
 }  // namespace vgrasp

@@ -50,6 +50,12 @@ Patterns make_patterns(double r, double l);
 // camera's x and y. Columns X, Y, Z.
 Eigen::Matrix3f point_frame(const Eigen::Vector3f& p_cam);
 
+// Visits every typed point of one frame (not Invalid, not Noise) inside `ws`:
+// visit(p_world, p_cam, type, R_world_cam).
+template <typename Visit>
+void for_each_typed_point(const Frame& f, const std::vector<PointType>& types, const Workspace& ws,
+                          Visit&& visit);
+
 // Visits every v-cloud point of one frame in the world frame. Only pixels whose back-projection
 // lies inside `ws` contribute (the crop of step I). `visit(const Eigen::Vector3f&)` is called once
 // per pattern point; points may repeat (the map deduplicates them).

@@ -17,8 +17,8 @@ inline Eigen::Matrix3f point_frame(const Eigen::Vector3f& p_cam) {
 }
 
 template <typename Visit>
-void for_each_vcloud_point(const Frame& f, const std::vector<PointType>& types,
-                           const Patterns& pats, const Workspace& ws, Visit&& visit) {
+void for_each_typed_point(const Frame& f, const std::vector<PointType>& types, const Workspace& ws,
+                          Visit&& visit) {
   const auto& K = f.K;
   const Eigen::Matrix3f R_wc = f.T_world_cam.linear().cast<float>();
   const Eigen::Vector3f t_wc = f.T_world_cam.translation().cast<float>();
@@ -26,15 +26,25 @@ void for_each_vcloud_point(const Frame& f, const std::vector<PointType>& types,
     for (int u = 0; u < K.width; ++u) {
       const size_t i = static_cast<size_t>(v) * K.width + u;
       const PointType t = types[i];
+      // Noise points (Table 1) are isolated flying pixels: neither cloud nor v-cloud.
       if (t == PointType::Invalid || t == PointType::Noise) continue;
       const float z = f.depth[i];
       const Eigen::Vector3f pc(static_cast<float>((u - K.cx) / K.fx) * z,
                                static_cast<float>((v - K.cy) / K.fy) * z, z);
       const Eigen::Vector3f pw = R_wc * pc + t_wc;
-      if (!ws.contains(pw)) continue;
-      const Eigen::Matrix3f R = R_wc * point_frame(pc);  // Σ_i in the world
-      for (const auto& q : pats[t]) visit(Eigen::Vector3f(pw + R * q));
+      if (ws.contains(pw)) visit(pw, pc, t, R_wc);
     }
+}
+
+template <typename Visit>
+void for_each_vcloud_point(const Frame& f, const std::vector<PointType>& types,
+                           const Patterns& pats, const Workspace& ws, Visit&& visit) {
+  for_each_typed_point(f, types, ws,
+                       [&](const Eigen::Vector3f& pw, const Eigen::Vector3f& pc, PointType t,
+                           const Eigen::Matrix3f& R_wc) {
+                         const Eigen::Matrix3f R = R_wc * point_frame(pc);  // Σ_i in the world
+                         for (const auto& q : pats[t]) visit(Eigen::Vector3f(pw + R * q));
+                       });
 }
 
 }  // namespace vgrasp
