@@ -13,6 +13,7 @@ add_library(vgrasp_core
   src/visibility_filter.cc
   src/perception.cc
   src/pictures.cc
+  src/grasp_image.cc
 )
 target_include_directories(vgrasp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vgrasp_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE octomap octomath nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)

@@ -69,7 +69,8 @@ HandCheck check_hand(const std::vector<Eigen::Vector3f>& pts, const GripperGeome
 std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const OccupancyMap& map,
                                                 const std::vector<Eigen::Vector3d>& views,
                                                 const GripperGeometry& g, const CandidateParams& p,
-                                                Rng& rng, CandidateStats* stats) {
+                                                Rng& rng, CandidateStats* stats,
+                                                std::vector<Eigen::Vector3f>* normals_out) {
   if (p.num_samples <= 0) throw Error("candidates: num_samples must be positive");
   if (p.num_orientations <= 0 || p.num_finger_placements <= 0)
     throw Error("candidates: num_orientations and num_finger_placements must be positive");
@@ -248,6 +249,7 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
   st.seconds_normals = std::chrono::duration<double>(t1 - t0).count();
   st.seconds_search = std::chrono::duration<double>(clk::now() - t1).count();
   if (stats) *stats = st;
+  if (normals_out) *normals_out = std::move(normal);
   return out;
 }
 

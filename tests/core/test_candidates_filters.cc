@@ -6,6 +6,8 @@
 
 #include "synthetic.h"
 #include "vgrasp/core/candidates.h"
+#include "vgrasp/core/error.h"
+#include "vgrasp/core/grasp_image.h"
 #include "vgrasp/core/occupancy_map.h"
 #include "vgrasp/core/visibility_filter.h"
 
@@ -164,4 +166,72 @@ TEST(VisibilityFilter, GraspImagesShowTheObjectBetweenTheFingers) {
   // Nothing swept overlaps the object, and the swept area is on both sides of it.
   for (int i = 0; i < N * N; ++i) EXPECT_FALSE(im.gripper[i] && im.object[i]);
   EXPECT_TRUE(im.gripper[30 * N + 2] && im.gripper[30 * N + N - 3]);
+}
+
+TEST(GraspImage, AKnownBoxAtAKnownPoseGivesTheExpectedPattern) {
+  Scene s({kBox}, {synthetic::rig_camera(0), synthetic::rig_camera(1)});
+  CandidateParams p;
+  p.num_samples = 50;
+  Rng rng(1);
+  std::vector<Eigen::Vector3f> normals;
+  generate_candidates(s.cloud, *s.map, s.views, s.g, p, rng, nullptr, &normals);
+  ASSERT_EQ(normals.size(), s.cloud.size());
+  // A top-down hand over the 4 x 4 x 6 cm box, closing along world y, fingertips 3 cm below the
+  // box top: in the hand frame the box top is the plane x = depth - 0.03 = 0.03 m.
+  GraspCandidate c;
+  c.T_world_hand.linear().col(0) = Eigen::Vector3d(0, 0, -1);
+  c.T_world_hand.linear().col(1) = Eigen::Vector3d(0, 1, 0);
+  c.T_world_hand.linear().col(2) = Eigen::Vector3d(-1, 0, 0);
+  c.T_world_hand.translation() = Eigen::Vector3d(0, 0, 0.06 + s.g.depth - 0.03);
+  const GraspImageMaker maker(s.cloud, normals, *s.map, s.g);
+  const GraspImage im = maker.make(c);
+  ASSERT_EQ(im.channels, 15);
+  ASSERT_EQ(im.pixels, 60);
+  const int N = 60;
+  const double px_y = s.g.outer_diameter() / N, px_x = s.g.depth / N;
+  // P1 (approach x closing): occupied pixels = the box's 4 cm across the closing direction, from
+  // the top face (row 30) to the fingertips (row 59).
+  int c_lo = N, c_hi = -1, r_lo = N;
+  for (int row = 0; row < N; ++row)
+    for (int col = 0; col < N; ++col)
+      if (im.at(0, row, col) + im.at(1, row, col) + im.at(2, row, col) > 0) {
+        c_lo = std::min(c_lo, col);
+        c_hi = std::max(c_hi, col);
+        r_lo = std::min(r_lo, row);
+      }
+  // Normals away from the box edges (PCA over 1 cm blends the faces within 1 cm of an edge).
+  double top_nx = 0, side_ny = 0;
+  int top_n = 0, side_n = 0;
+  for (int col = c_lo + 7; col <= c_hi - 7; ++col)
+    for (int row = r_lo; row <= r_lo + 2; ++row)
+      if (im.at(0, row, col) > 0) {
+        top_nx += im.at(0, row, col);
+        ++top_n;
+      }
+  for (int row = r_lo + 8; row < N - 2; ++row)
+    for (int col : {c_lo, c_hi})
+      if (im.at(1, row, col) > 0) {
+        side_ny += im.at(1, row, col);
+        ++side_n;
+      }
+  EXPECT_NEAR((c_hi - c_lo + 1) * px_y, 0.04, 0.008);
+  EXPECT_NEAR(r_lo * px_x, 0.03, 0.004);
+  // The top face's normal is the approach axis; the side faces' normals are the closing axis.
+  ASSERT_GE(top_n, 3);
+  EXPECT_GT(top_nx / top_n, 0.8);
+  ASSERT_GT(side_n, 5);
+  EXPECT_GT(side_ny / side_n, 0.8);
+  // The inside of the box is unknown space: P1's shadow channel is set between the side faces
+  // below the top, and empty above the top (seen free space).
+  EXPECT_EQ(s.map->state(Eigen::Vector3f(0.f, 0.f, 0.045f)), OccupancyMap::State::Unknown);
+  EXPECT_GT(im.at(4, 45, N / 2), 0.f);
+  EXPECT_EQ(im.at(4, 10, N / 2), 0.f);
+  // Every value lies in [0, 1]; the 3-channel variant is P1's normals.
+  for (float v : im.data) ASSERT_TRUE(v >= 0.f && v <= 1.f);
+  GraspImageParams p3;
+  p3.channels = 3;
+  const GraspImage im3 = GraspImageMaker(s.cloud, normals, *s.map, s.g, p3).make(c);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(im3.at(k, 45, 25), im.at(k, 45, 25));
+  EXPECT_THROW(GraspImageMaker(s.cloud, normals, *s.map, s.g, GraspImageParams{60, 7, 0.04}),
+               Error);
 }

@@ -1,0 +1,62 @@
+// Paper step VI's input: the grasp image of a candidate, as GPD builds it (ten Pas et al.;
+// thesis §3.1.3; ../shared/reference/gpd-notes.md §(c)). The points inside the hand's closing
+// volume are expressed in the hand frame, scaled to the unit cube and projected onto three planes:
+//   P1: approach × closing (looking along the hand axis),
+//   P2: hand axis × closing (looking along the approach),
+//   P3: hand axis × approach (looking along the closing direction).
+// Each projection has 5 channels — |normal| x, y, z in the hand frame, depth, and shadow — so
+// 15 channels of 60 × 60 (the 3-channel variant keeps P1's normals).
+//
+// Where we depart from GPD, and why:
+//  - normals are averaged per pixel (GPD blends them incrementally, so the last point dominates);
+//  - depth is the mean normalised coordinate along the projection axis, 1 = nearest the viewer;
+//  - the shadow channel is the map's unknown space inside the volume (voxels no camera saw), not
+//    GPD's random extrusion of points along the camera ray: it is exact and needs no random draws;
+//  - no 3 × 3 dilation: the 3 mm map already fills neighbouring 1.8 mm pixels.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "vgrasp/core/candidates.h"
+#include "vgrasp/core/cloud.h"
+#include "vgrasp/core/gripper.h"
+#include "vgrasp/core/occupancy_map.h"
+
+namespace vgrasp {
+
+struct GraspImageParams {
+  int pixels = 60;              // paper §2.4 / GPD: 60 × 60
+  int channels = 15;            // 15 (GPD's default) or 3
+  double volume_height = 0.04;  // m along the hand axis (GPD image volume: |z| < 0.02)
+};
+
+// The descriptor of one candidate: channel-major [channel][row][col], floats in [0, 1].
+struct GraspImage {
+  int channels = 0, pixels = 0;
+  std::vector<float> data;
+  float at(int c, int row, int col) const {
+    return data[(static_cast<size_t>(c) * pixels + row) * pixels + col];
+  }
+};
+
+// Builds grasp images for the candidates of one detection. `cloud`/`normals`: the mapped cloud and
+// its outward normals (generate_candidates' normals_out); `map` supplies the shadow channel.
+// Throws vgrasp::Error for a bad channel count or size, or normals that do not match the cloud.
+class GraspImageMaker {
+ public:
+  GraspImageMaker(const Cloud& cloud, const std::vector<Eigen::Vector3f>& normals,
+                  const OccupancyMap& map, const GripperGeometry& g,
+                  const GraspImageParams& p = {});
+  ~GraspImageMaker();
+  GraspImage make(const GraspCandidate& c) const;
+  const GraspImageParams& params() const { return p_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  GraspImageParams p_;
+};
+
+}  // namespace vgrasp
