@@ -14,9 +14,10 @@ add_library(vgrasp_core
   src/perception.cc
   src/pictures.cc
   src/grasp_image.cc
+  src/classifier.cc
 )
 target_include_directories(vgrasp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vgrasp_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE octomap octomath nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(vgrasp_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE octomap octomath nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn)
 
 # PCL lives in its own small library so its heavy headers reach only these translation units.
 add_library(vgrasp_core_pcl src/pcd_io.cc)

@@ -1,0 +1,41 @@
+// Paper step VI: the LeNet grasp classifier. The network is an ONNX file (trained by
+// tools/train_classifier.py, shipped in models/classifier/) run with OpenCV's dnn module. Its input
+// is a batch of grasp images [n][channels][pixels][pixels]; its output two logits per image. The
+// score is p(good) - p(bad) = tanh((l1 - l0) / 2), in [-1, 1] as the paper describes (§2.1 VI);
+// candidates scoring <= 0 are dropped.
+#pragma once
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vgrasp/core/grasp_image.h"
+
+namespace vgrasp {
+
+class GraspClassifier {
+ public:
+  // Loads the model and checks at once that it takes [n, channels, pixels, pixels] and returns
+  // [n, 2]; throws vgrasp::Error naming the file otherwise (missing, corrupt, wrong shape).
+  GraspClassifier(const std::string& onnx_path, int channels, int pixels, int threads = 2);
+  ~GraspClassifier();
+  GraspClassifier(const GraspClassifier&) = delete;
+  GraspClassifier& operator=(const GraspClassifier&) = delete;
+
+  // Scores in [-1, 1], one per image, in batches of at most `batch`.
+  std::vector<float> score(const std::vector<GraspImage>& images, int batch = 256) const;
+
+  const std::string& path() const { return path_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string path_;
+  int channels_, pixels_;
+};
+
+// The paper's mapping of the two logits to a score.
+inline float logits_to_score(float bad, float good) { return std::tanh(0.5f * (good - bad)); }
+
+}  // namespace vgrasp

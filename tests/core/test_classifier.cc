@@ -1,0 +1,45 @@
+// The classifier's load-time checks and its score mapping. (Inference against PyTorch's scores on
+// a fixed batch needs a trained model and arrives with the training script.)
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "vgrasp/core/classifier.h"
+#include "vgrasp/core/error.h"
+
+using namespace vgrasp;
+
+namespace {
+std::string error_of(const std::string& path) {
+  try {
+    GraspClassifier c(path, 15, 60);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Classifier, AMissingModelIsOneClearErrorNamingTheFile) {
+  const std::string msg = error_of("/nonexistent/lenet.onnx");
+  EXPECT_NE(msg.find("/nonexistent/lenet.onnx"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not found"), std::string::npos) << msg;
+}
+
+TEST(Classifier, ACorruptModelIsOneClearErrorAtLoadTime) {
+  const auto path = (std::filesystem::temp_directory_path() / "vgrasp_corrupt.onnx").string();
+  std::ofstream(path, std::ios::binary) << "this is not a protobuf \x01\x02\x03 model";
+  const std::string msg = error_of(path);
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("ONNX"), std::string::npos) << msg;
+}
+
+TEST(Classifier, LogitsMapToAScoreInMinusOneToOne) {
+  EXPECT_FLOAT_EQ(logits_to_score(0.f, 0.f), 0.f);
+  // softmax difference p1 - p0 = tanh((l1 - l0) / 2), by hand for l1 - l0 = 2: (e^2 - 1) / (e^2 + 1).
+  EXPECT_NEAR(logits_to_score(1.f, 3.f), (std::exp(2.0) - 1) / (std::exp(2.0) + 1), 1e-6);
+  EXPECT_LT(logits_to_score(3.f, 1.f), 0.f);
+  EXPECT_LE(logits_to_score(-100.f, 100.f), 1.f);
+  EXPECT_GE(logits_to_score(100.f, -100.f), -1.f);
+}
