@@ -9,6 +9,7 @@
 
 #include "bench_util.h"
 #include "vgrasp/core/occupancy_map.h"
+#include "vgrasp/core/grasp_image.h"
 #include "vgrasp/core/perception.h"
 #include "vgrasp/core/point_types.h"
 #include "vgrasp/core/vcloud.h"
@@ -102,5 +103,34 @@ int main(int argc, char** argv) {
                   median(tm), median(tc), median(tf), median(tt), median(nc), median(ns),
                   100 * median(ns) / median(nc));
     }
+
+  // Grasp images (issue 4): images per second on one thread for the batch sizes the paper's
+  // method (~130) and the reference (~400) feed the classifier.
+  {
+    sim::SceneConfig cfg = sim::load_scene(scenes + "steps.yaml");
+    const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+    sim::World world(cfg, pool, 400);
+    sim::SimBackend be(world, egl);
+    const auto obs = be.observe();
+    PerceptionParams pp;
+    Rng rng(400, 7);
+    PerceptionResult res = perceive(obs.frames, pp, rng);
+    std::vector<Eigen::Vector3f> normals;
+    Rng rng2(400, 8);
+    generate_candidates(res.mapped_cloud, *res.map, {obs.frames[0].T_world_cam.translation()}, pp.gripper,
+                        pp.candidates, rng2, nullptr, &normals);
+    const GraspImageMaker maker(res.mapped_cloud, normals, *res.map, pp.gripper);
+    std::printf("\ngrasp images (15 x 60 x 60), one thread:\n");
+    for (size_t batch : {size_t(130), size_t(400)}) {
+      std::vector<double> t;
+      const size_t n = std::min(batch, res.candidates.size());
+      for (int rep = 0; rep < std::max(3, reps / 3); ++rep) {
+        const auto a = clk::now();
+        for (size_t i = 0; i < n; ++i) maker.make(res.candidates[i]);
+        t.push_back(ms_since(a));
+      }
+      std::printf("  batch %3zu: %7.1f ms  (%.0f images/s)\n", n, median(t), 1000.0 * n / median(t));
+    }
+  }
   return 0;
 }
