@@ -287,7 +287,8 @@ World::World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed, cons
   x << "<mujoco model=\"vgrasp_" << cfg.name << "\">\n"
     << "  <compiler angle=\"radian\" eulerseq=\"XYZ\" autolimits=\"true\"/>\n"
     // implicit integration is stable with the stiff finger contacts; elliptic cones and a high
-    // impratio reduce creep of held objects (hold-test recipe, README).
+    // impratio reduce creep of held objects (a starting recipe; the hold test of the arm issue
+    // measures it).
     << "  <option timestep=\"" << num(cfg.timestep)
     << "\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"10\"/>\n"
     << "  <size njmax=\"2000\" nconmax=\"500\"/>\n"
