@@ -7,6 +7,7 @@ add_library(vgrasp_sim
   src/egl_context.cc
   src/depth_camera.cc
   src/sim_backend.cc
+  src/ground_truth.cc
 )
 target_include_directories(vgrasp_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vgrasp_sim

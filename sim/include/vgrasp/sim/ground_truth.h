@@ -1,0 +1,40 @@
+// Ground-truth shapes of placed objects, for labelling grasps (never for a detector): points and
+// outward normals sampled on each object's primitive union, and GPD's geometric label — a hand is
+// a good grasp when its fingers touch nothing, and points at both ends of its closing region have
+// normals inside the friction cone about the closing direction (thesis §3.1.5; gpd-notes §(g)).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "vgrasp/core/candidates.h"
+#include "vgrasp/core/gripper.h"
+#include "vgrasp/sim/object_pool.h"
+
+namespace vgrasp::sim {
+
+struct SurfaceSamples {
+  std::vector<Eigen::Vector3f> points;   // world frame
+  std::vector<Eigen::Vector3f> normals;  // outward, unit
+  std::vector<int> object;               // 1-based object id
+};
+
+// Samples the outer surface of `spec` (parts' surfaces inside another part are dropped) at about
+// `spacing` metres, posed at T_world_obj, tagged with `id`. Mesh and MJCF objects: not supported
+// here (their ground truth is the MuJoCo geometry); throws vgrasp::Error naming the object.
+void sample_surface(const ObjectSpec& spec, const Eigen::Isometry3d& T_world_obj, int id,
+                    double spacing, SurfaceSamples& out);
+
+struct GeometricLabelParams {
+  double friction_cone = 20.0 * M_PI / 180.0;  // GPD friction_coeff 20°
+  double band = 0.003;                         // m, GPD's extremal band
+  int min_points = 3;                          // contacts needed on each side
+  double palm_thickness = 0.03;                // m, as in candidate generation
+};
+
+// True when the hand at c.T_world_hand collides with no ground-truth point and closes on an
+// antipodal pair of contacts of one object.
+bool geometric_label(const GraspCandidate& c, const SurfaceSamples& truth, const GripperGeometry& g,
+                     const GeometricLabelParams& p = {});
+
+}  // namespace vgrasp::sim
