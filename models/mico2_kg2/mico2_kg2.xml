@@ -24,7 +24,7 @@
       </default>
       <default class="finger">
         <joint range="0 1.51" armature="0.001" damping="0.05"/>
-        <geom condim="4" friction="1.2 0.02 0.001" solref="0.005 1" solimp="0.95 0.99 0.001"
+        <geom group="3" condim="4" friction="1.2 0.02 0.001" solref="0.005 1" solimp="0.95 0.99 0.001"
               priority="1" rgba="0.2 0.2 0.22 1"/>
       </default>
       <default class="finger_tip">

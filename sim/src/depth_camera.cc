@@ -146,7 +146,11 @@ RgbImage DepthRenderer::render_rgb(const std::string& camera, int width, int hei
   mjv_defaultCamera(&cam);
   cam.type = mjCAMERA_FIXED;
   cam.fixedcamid = I.world->camera_id(camera);
-  mjv_updateScene(m, d, &I.opt, nullptr, &cam, mjCAT_ALL, &I.scn);
+  // Pictures for people also show the robot (group 3: collision geometry, not seen by the depth
+  // cameras; see models/mico2_kg2/README.md).
+  mjvOption show = I.opt;
+  show.geomgroup[3] = 1;
+  mjv_updateScene(m, d, &show, nullptr, &cam, mjCAT_ALL, &I.scn);
   I.scn.flags[mjRND_SHADOW] = 1;
   I.scn.flags[mjRND_SEGMENT] = 0;
   I.scn.flags[mjRND_IDCOLOR] = 0;

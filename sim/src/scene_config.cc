@@ -38,6 +38,8 @@ void load_rig(const std::string& path, SceneConfig& cfg) {
   cfg.robot_file = resolve(dir, yu::get_string(rob, "mjcf", path, "robot"));
   if (!fs::exists(cfg.robot_file))
     throw input_error(path, "robot.mjcf", "file not found: " + cfg.robot_file);
+  cfg.hand_file = resolve(
+      dir, yu::get_string(rob, "hand_mjcf", path, "robot", "../models/kg2_hand/kg2_hand.xml"));
   cfg.T_world_base = yu::get_pose(rob, path, "robot");
   cfg.park_qpos = yu::get_vec(rob, "park", path, "robot", 6);
 

@@ -221,16 +221,19 @@ World::World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed, cons
 
   // The arm alone must load; its keyframe is dropped in the composed model (its qpos size would
   // not match once objects join), and the park pose comes from the rig instead.
+  const std::string& robot_file = opt.free_hand ? cfg.hand_file : cfg.robot_file;
   {
-    std::unique_ptr<mjModel, ModelDeleter> robot(load_mjcf(cfg.robot_file, cfg.robot_file));
-    if (robot->nq < 6 || mj_name2id(robot.get(), mjOBJ_BODY, "mico2_base") < 0)
-      throw input_error(cfg.robot_file, "",
-                        "expected the Mico2 model (body 'mico2_base', >= 6 joints)");
+    std::unique_ptr<mjModel, ModelDeleter> robot(load_mjcf(robot_file, robot_file));
+    const char* body = opt.free_hand ? "kg2_hand" : "mico2_base";
+    if (mj_name2id(robot.get(), mjOBJ_BODY, body) < 0 || (!opt.free_hand && robot->nq < 6))
+      throw input_error(robot_file, "",
+                        std::string("expected a body '") + body + "'" +
+                            (opt.free_hand ? "" : " and >= 6 joints (the Mico2)"));
   }
   TempDir tmp;
   const std::string robot_copy = (tmp.path / "robot.xml").string();
   {
-    std::string text = read_text(cfg.robot_file);
+    std::string text = read_text(robot_file);
     const size_t a = text.find("<keyframe>"), b = text.find("</keyframe>");
     if (a != std::string::npos && b != std::string::npos && b > a)
       text.erase(a, b + std::string("</keyframe>").size() - a);
@@ -361,21 +364,23 @@ World::World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed, cons
   I.d.reset(mj_makeData(m));
   mjData* d = I.d.get();
 
-  // Robot base where the rig puts it (Fig. 13: on X_f, 0.5 m from O_f).
-  const int base = mj_name2id(m, mjOBJ_BODY, "mico2_base");
-  const Eigen::Quaterniond qb(cfg.T_world_base.linear());
-  for (int k = 0; k < 3; ++k) m->body_pos[3 * base + k] = cfg.T_world_base.translation()[k];
-  m->body_quat[4 * base + 0] = qb.w();
-  m->body_quat[4 * base + 1] = qb.x();
-  m->body_quat[4 * base + 2] = qb.y();
-  m->body_quat[4 * base + 3] = qb.z();
-  for (int j = 0; j < 6; ++j) {
-    const std::string jn = "joint_" + std::to_string(j + 1);
-    const int jid = mj_name2id(m, mjOBJ_JOINT, jn.c_str());
-    const int aid = mj_name2id(m, mjOBJ_ACTUATOR, jn.c_str());
-    if (jid < 0 || aid < 0) throw input_error(cfg.robot_file, jn, "joint or actuator missing");
-    d->qpos[m->jnt_qposadr[jid]] = cfg.park_qpos[j];
-    d->ctrl[aid] = cfg.park_qpos[j];
+  if (!opt.free_hand) {
+    // Robot base where the rig puts it (Fig. 13: on X_f, 0.5 m from O_f).
+    const int base = mj_name2id(m, mjOBJ_BODY, "mico2_base");
+    const Eigen::Quaterniond qb(cfg.T_world_base.linear());
+    for (int k = 0; k < 3; ++k) m->body_pos[3 * base + k] = cfg.T_world_base.translation()[k];
+    m->body_quat[4 * base + 0] = qb.w();
+    m->body_quat[4 * base + 1] = qb.x();
+    m->body_quat[4 * base + 2] = qb.y();
+    m->body_quat[4 * base + 3] = qb.z();
+    for (int j = 0; j < 6; ++j) {
+      const std::string jn = "joint_" + std::to_string(j + 1);
+      const int jid = mj_name2id(m, mjOBJ_JOINT, jn.c_str());
+      const int aid = mj_name2id(m, mjOBJ_ACTUATOR, jn.c_str());
+      if (jid < 0 || aid < 0) throw input_error(cfg.robot_file, jn, "joint or actuator missing");
+      d->qpos[m->jnt_qposadr[jid]] = cfg.park_qpos[j];
+      d->ctrl[aid] = cfg.park_qpos[j];
+    }
   }
 
   I.geom_object.assign(m->ngeom, 0);
@@ -432,6 +437,36 @@ Eigen::Isometry3d World::object_pose(const PlacedObject& o) const {
   T.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
   T.linear() = Eigen::Quaterniond(p[3], p[4], p[5], p[6]).normalized().toRotationMatrix();
   return T;
+}
+
+WorldState World::snapshot() const {
+  const mjModel* m = impl_->m.get();
+  const mjData* d = impl_->d.get();
+  WorldState s;
+  s.qpos.assign(d->qpos, d->qpos + m->nq);
+  s.qvel.assign(d->qvel, d->qvel + m->nv);
+  s.act.assign(d->act, d->act + m->na);
+  s.ctrl.assign(d->ctrl, d->ctrl + m->nu);
+  s.mocap_pos.assign(d->mocap_pos, d->mocap_pos + 3 * m->nmocap);
+  s.mocap_quat.assign(d->mocap_quat, d->mocap_quat + 4 * m->nmocap);
+  s.time = d->time;
+  return s;
+}
+
+void World::restore(const WorldState& s) {
+  const mjModel* m = impl_->m.get();
+  mjData* d = impl_->d.get();
+  if (s.qpos.size() != static_cast<size_t>(m->nq) || s.qvel.size() != static_cast<size_t>(m->nv))
+    throw Error("World::restore: the state belongs to another model");
+  mj_resetData(m, d);  // clears warm starts and contact caches too
+  std::copy(s.qpos.begin(), s.qpos.end(), d->qpos);
+  std::copy(s.qvel.begin(), s.qvel.end(), d->qvel);
+  std::copy(s.act.begin(), s.act.end(), d->act);
+  std::copy(s.ctrl.begin(), s.ctrl.end(), d->ctrl);
+  std::copy(s.mocap_pos.begin(), s.mocap_pos.end(), d->mocap_pos);
+  std::copy(s.mocap_quat.begin(), s.mocap_quat.end(), d->mocap_quat);
+  d->time = s.time;
+  mj_forward(m, d);
 }
 
 int World::camera_id(const std::string& name) const {

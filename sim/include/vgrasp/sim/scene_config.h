@@ -55,6 +55,7 @@ struct SceneConfig {
   std::string name;                      // "steps", "pillars", "tabletop", ...
   std::string pool_file;                 // absolute
   std::string robot_file;                // absolute MJCF of the arm
+  std::string hand_file;                 // absolute MJCF of the free-floating gripper (labelling)
   int objects_per_round = 10;            // paper §4.2
   Eigen::Vector2d field = {0.30, 0.30};  // field extents about O_f, m
   double table_half = 0.7;               // table half side, m

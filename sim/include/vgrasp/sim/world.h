@@ -40,6 +40,15 @@ struct WorldOptions {
   // Overrides SceneConfig::objects_per_round when >= 0 (0 = the empty field, for completeness).
   int num_objects = -1;
   bool settle = true;
+  // The free-floating KG-2 (models/kg2_hand, driven by the mocap body `hand_target`) instead of the
+  // arm: the copy of a scene in which grasps are labelled by simulation (issue 4).
+  bool free_hand = false;
+};
+
+// Everything that evolves in a World: restore() puts the physics back exactly as snapshot() saw it.
+struct WorldState {
+  std::vector<double> qpos, qvel, act, ctrl, mocap_pos, mocap_quat;
+  double time = 0;
 };
 
 class World {
@@ -73,6 +82,8 @@ class World {
   // Highest top surface of the background (table = 0), m.
   double background_top() const;
   int camera_id(const std::string& name) const;  // throws if unknown
+  WorldState snapshot() const;
+  void restore(const WorldState& s);
 
  private:
   struct Impl;
