@@ -8,6 +8,7 @@ add_library(vgrasp_sim
   src/depth_camera.cc
   src/sim_backend.cc
   src/ground_truth.cc
+  src/physics_label.cc
 )
 target_include_directories(vgrasp_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vgrasp_sim
