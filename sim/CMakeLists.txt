@@ -9,8 +9,11 @@ add_library(vgrasp_sim
   src/sim_backend.cc
   src/ground_truth.cc
   src/physics_label.cc
+  src/training_data.cc
 )
 target_include_directories(vgrasp_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vgrasp_sim
   PUBLIC vgrasp_core vgrasp_bench
-  PRIVATE mujoco::mujoco yaml-cpp assimp::assimp OpenGL::EGL OpenGL::OpenGL Threads::Threads)
+  PRIVATE mujoco::mujoco yaml-cpp assimp::assimp OpenGL::EGL OpenGL::OpenGL Threads::Threads
+          ${HDF5_C_LIBRARIES})
+target_include_directories(vgrasp_sim PRIVATE ${HDF5_C_INCLUDE_DIRS})

@@ -11,7 +11,7 @@ PACKAGES=(
   # geometry, perception, images, meshes
   libeigen3-dev libpcl-dev liboctomap-dev libopencv-dev libassimp-dev
   # configuration, logging, results
-  libyaml-cpp-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
+  libyaml-cpp-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libhdf5-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev
 )

@@ -25,6 +25,7 @@
 #include "vgrasp/sim/object_pool.h"
 #include "vgrasp/sim/scene_config.h"
 #include "vgrasp/sim/sim_backend.h"
+#include "vgrasp/sim/training_data.h"
 #include "vgrasp/sim/world.h"
 
 namespace fs = std::filesystem;
@@ -36,6 +37,7 @@ const char* kUsage = R"(usage: vgrasp <command> [options]
 
 commands:
   render   build a scene from a seed, render its cameras, write images, clouds and camera JSON
+  training-data      grasp images and labels from simulation for the classifier (HDF5)
   perception-report  the per-setting table of steps I-V (completeness, filters, survivors)
   perceive build a scene, observe it and run steps I-V (v-cloud, map, candidates, filters);
            print completeness and candidate counts, write the map and Fig. 4/9/10-style pictures
@@ -55,6 +57,9 @@ perceive options: --scene, --seed, --cameras, --out, --no-noise as above, and
   --reference         no v-cloud filters (the reference method's candidate set)
   --completeness-height H  top of the field volume for eq. 3 (m)            (default 0.1)
 
+training-data: rounds of all backgrounds with 1 and 2 cameras -> grasp images + labels (HDF5)
+  --rounds K --per-round M --out FILE.h5 [--seed S >= 100000] [--samples N] [--geometric-only]
+
 perception-report: steps I-V on every background x 1 and 2 cameras; prints a Markdown table
   --rounds K          rounds (seeds --seed .. --seed+K-1) per setting       (default 5)
 )";
@@ -64,7 +69,8 @@ struct Args {
   uint64_t seed = 1;
   int cameras = 0;
   bool noise = true, reference = false;
-  int samples = 2000, rounds = 5;
+  int samples = 2000, rounds = 5, per_round = 40;
+  bool geometric_only = false;
   double completeness_height = 0.1;
   std::vector<std::string> objects;
 };
@@ -107,7 +113,12 @@ Args parse(int argc, char** argv) {
       a.noise = false;
     else if (k == "--reference")
       a.reference = true;
-    else if (k == "--samples") {
+    else if (k == "--geometric-only")
+      a.geometric_only = true;
+    else if (k == "--per-round") {
+      a.per_round = static_cast<int>(integer(val()));
+      if (a.per_round <= 0 || a.per_round > 100000) throw Error("--per-round: expected 1..100000");
+    } else if (k == "--samples") {
       a.samples = static_cast<int>(integer(val()));
       if (a.samples <= 0 || a.samples > 100000) throw Error("--samples: expected 1..100000");
     } else if (k == "--rounds") {
@@ -363,6 +374,29 @@ int cmd_perceive(const Args& a) {
   return 0;
 }
 
+int cmd_training_data(const Args& a) {
+  sim::TrainingDataParams p;
+  for (const char* name : {"steps", "pillars", "tabletop"})
+    p.scene_files.push_back(scene_path(name));
+  p.first_seed = a.seed >= 100000 ? a.seed : 100000;
+  p.rounds = a.rounds;
+  p.candidates_per_round = a.per_round;
+  p.samples = a.samples;
+  p.physics = !a.geometric_only;
+  const std::string out = a.out == "out/render" ? "out/training.h5" : a.out;
+  fs::create_directories(fs::path(out).parent_path().empty() ? fs::path(".")
+                                                             : fs::path(out).parent_path());
+  const auto t0 = std::chrono::steady_clock::now();
+  const sim::TrainingDataStats st = sim::generate_training_data(p, out);
+  std::printf(
+      "wrote %s: %d rounds, %d examples; physics labels %d positive (%.1f %%), geometric %d "
+      "positive (%.1f %%); %.0f s\n",
+      out.c_str(), st.rounds, st.examples, st.physics_positive,
+      100.0 * st.physics_positive / std::max(1, st.examples), st.geometric_positive,
+      100.0 * st.geometric_positive / std::max(1, st.examples), ms_since(t0) / 1000);
+  return 0;
+}
+
 int cmd_scenes() {
   for (const auto& e : fs::directory_iterator(fs::path(VGRASP_SOURCE_DIR) / "scenes"))
     if (e.path().extension() == ".yaml" && e.path().stem().string().rfind("rig", 0) != 0)
@@ -379,6 +413,7 @@ int main(int argc, char** argv) {
     if (a.cmd == "scenes") return cmd_scenes();
     if (a.cmd == "perceive") return cmd_perceive(a);
     if (a.cmd == "perception-report") return cmd_report(a);
+    if (a.cmd == "training-data") return cmd_training_data(a);
     if (a.cmd == "-h" || a.cmd == "--help" || a.cmd == "help") {
       std::cout << kUsage;
       return 0;

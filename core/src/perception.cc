@@ -41,7 +41,7 @@ PerceptionResult perceive(const std::vector<Frame>& frames, const PerceptionPara
   std::tie(rep.mapped_cloud, rep.mapped_vcloud) = res.map->counts();
   const auto t1 = clk::now();
   res.candidates = generate_candidates(res.mapped_cloud, *res.map, views, p.gripper, p.candidates,
-                                       rng, &rep.candidate_stats);
+                                       rng, &rep.candidate_stats, &res.normals);
   rep.candidates = static_cast<int>(res.candidates.size());
   const auto t2 = clk::now();
   if (p.apply_visibility_filters)

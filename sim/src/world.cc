@@ -469,6 +469,20 @@ void World::restore(const WorldState& s) {
   mj_forward(m, d);
 }
 
+void World::set_object_pose(const PlacedObject& o, const Eigen::Isometry3d& T) {
+  mjtNum* q = impl_->d->qpos + o.qpos_adr;
+  const Eigen::Quaterniond r(T.linear());
+  q[0] = T.translation().x();
+  q[1] = T.translation().y();
+  q[2] = T.translation().z();
+  q[3] = r.w();
+  q[4] = r.x();
+  q[5] = r.y();
+  q[6] = r.z();
+  std::fill(impl_->d->qvel + o.qvel_adr, impl_->d->qvel + o.qvel_adr + 6, 0.0);
+  mj_forward(impl_->m.get(), impl_->d.get());
+}
+
 int World::camera_id(const std::string& name) const {
   const int id = mj_name2id(impl_->m.get(), mjOBJ_CAMERA, name.c_str());
   if (id < 0) throw input_error(impl_->cfg.file, "cameras", "no camera named '" + name + "'");

@@ -40,6 +40,7 @@ struct PerceptionReport {
 struct PerceptionResult {
   std::unique_ptr<OccupancyMap> map;
   Cloud mapped_cloud;
+  std::vector<Eigen::Vector3f> normals;    // outward normals of mapped_cloud (for grasp images)
   std::vector<GraspCandidate> candidates;  // step IV output
   std::vector<GraspCandidate> survivors;   // after step V (all candidates if filters are off)
   PerceptionReport report;

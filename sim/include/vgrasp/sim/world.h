@@ -71,6 +71,8 @@ class World {
   // 0 for anything that is not a placed object, else the object's 1-based id.
   int object_of_geom(int geom) const;
   Eigen::Isometry3d object_pose(const PlacedObject& o) const;
+  // Puts an object at rest at a pose (e.g. copied from another World of the same round).
+  void set_object_pose(const PlacedObject& o, const Eigen::Isometry3d& T_world_obj);
   const SettleReport& settle_report() const;
 
   // Steps the physics until every object rests inside the field, re-dropping strays. Throws

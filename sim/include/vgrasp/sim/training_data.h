@@ -1,0 +1,38 @@
+// Training data for the grasp classifier, generated in simulation (issue 4): random rounds of the
+// three backgrounds with one or two cameras; per round the perception core's candidates (steps
+// I–IV, no v-cloud filter, so both detectors' inputs are represented), their grasp images, and two
+// labels each — GPD's geometric label on the objects' ground truth and the outcome of a physics
+// trial with the free KG-2 in a copy of the round. Written to HDF5.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vgrasp/core/grasp_image.h"
+#include "vgrasp/sim/physics_label.h"
+
+namespace vgrasp::sim {
+
+struct TrainingDataParams {
+  std::vector<std::string> scene_files;  // cycled over rounds
+  uint64_t first_seed = 100000;          // training seeds: disjoint from evaluation (1000..99999)
+  int rounds = 10;
+  int candidates_per_round = 40;  // drawn at random among the round's candidates
+  int samples = 2000;             // N of step IV (paper §4.1)
+  bool physics = true;            // false: geometric labels only (fast)
+  GraspImageParams image;
+  PhysicsLabelParams physics_params;
+  bool progress = true;  // a progress line on stderr when it is a terminal
+};
+
+struct TrainingDataStats {
+  int rounds = 0, examples = 0, physics_positive = 0, geometric_positive = 0;
+};
+
+// Generates and writes `path` (HDF5: images uint8 [n][c][p][p], label_physics int8 [n],
+// label_geometric int8 [n], hand_pose float64 [n][4][4], scene_seed uint64 [n], cameras int8 [n],
+// background int8 [n]); written to PATH.tmp and renamed. Deterministic per parameters.
+TrainingDataStats generate_training_data(const TrainingDataParams& p, const std::string& path);
+
+}  // namespace vgrasp::sim

@@ -1,0 +1,145 @@
+#include "vgrasp/sim/training_data.h"
+
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "vgrasp/core/atomic_file.h"
+#include "vgrasp/core/error.h"
+#include "vgrasp/core/perception.h"
+#include "vgrasp/sim/ground_truth.h"
+#include "vgrasp/sim/sim_backend.h"
+
+namespace vgrasp::sim {
+
+namespace {
+
+struct Examples {
+  std::vector<uint8_t> images;
+  std::vector<int8_t> physics, geometric, cameras, background;
+  std::vector<double> poses;
+  std::vector<uint64_t> seeds;
+  size_t n = 0;
+};
+
+void write_h5(const std::string& path, const Examples& e, const GraspImageParams& ip) {
+  const std::string tmp = path + ".tmp";
+  const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) throw Error(path + ": cannot create HDF5 file");
+  bool ok = true;
+  auto put = [&](const char* name, hid_t type, const std::vector<hsize_t>& dims, const void* data) {
+    const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+    const hid_t ds = H5Dcreate2(f, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    ok =
+        ok && ds >= 0 && (e.n == 0 || H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0);
+    if (ds >= 0) H5Dclose(ds);
+    H5Sclose(space);
+  };
+  const hsize_t n = e.n, c = static_cast<hsize_t>(ip.channels),
+                px = static_cast<hsize_t>(ip.pixels);
+  put("images", H5T_NATIVE_UINT8, {n, c, px, px}, e.images.data());
+  put("label_physics", H5T_NATIVE_INT8, {n}, e.physics.data());
+  put("label_geometric", H5T_NATIVE_INT8, {n}, e.geometric.data());
+  put("hand_pose", H5T_NATIVE_DOUBLE, {n, 4, 4}, e.poses.data());
+  put("scene_seed", H5T_NATIVE_UINT64, {n}, e.seeds.data());
+  put("cameras", H5T_NATIVE_INT8, {n}, e.cameras.data());
+  put("background", H5T_NATIVE_INT8, {n}, e.background.data());
+  H5Fclose(f);
+  if (!ok) {
+    std::remove(tmp.c_str());
+    throw Error(path + ": writing the HDF5 datasets failed");
+  }
+  commit_tmp(tmp, path);
+}
+
+}  // namespace
+
+TrainingDataStats generate_training_data(const TrainingDataParams& p, const std::string& path) {
+  if (p.scene_files.empty()) throw Error("training data: no scene files");
+  if (p.rounds <= 0 || p.candidates_per_round <= 0)
+    throw Error("training data: rounds and candidates_per_round must be positive");
+  if (p.first_seed < 100000)
+    throw Error("training data: seeds below 100000 overlap development and evaluation seeds");
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as vgrasp::Error instead
+  EglContext egl;
+  Examples ex;
+  TrainingDataStats st;
+  const bool tty = p.progress && isatty(2);
+  for (int r = 0; r < p.rounds; ++r) {
+    const size_t si = static_cast<size_t>(r) % p.scene_files.size();
+    SceneConfig cfg = load_scene(p.scene_files[si]);
+    const int cams = 1 + static_cast<int>((static_cast<size_t>(r) / p.scene_files.size()) %
+                                          std::min<size_t>(2, cfg.cameras.size()));
+    use_cameras(cfg, cams);
+    const ObjectPool pool = load_pool(cfg.pool_file);
+    const uint64_t seed = p.first_seed + static_cast<uint64_t>(r);
+    World world(cfg, pool, seed);
+    SimBackend backend(world, egl);
+    const auto obs = backend.observe();
+    PerceptionParams pp;
+    pp.candidates.num_samples = p.samples;
+    pp.apply_visibility_filters = false;
+    Rng rng(seed, 11);
+    const PerceptionResult res = perceive(obs.frames, pp, rng);
+    const GraspImageMaker maker(res.mapped_cloud, res.normals, *res.map, pp.gripper, p.image);
+
+    // Ground truth of the round's objects (primitive ones) for the geometric label.
+    SurfaceSamples truth;
+    for (const auto& o : world.objects())
+      if (pool.objects[o.pool_index].kind() == ObjectSpec::Kind::Primitives)
+        sample_surface(pool.objects[o.pool_index], world.object_pose(o), o.id, 0.002, truth);
+    // A free-hand copy of the round with the objects where the observed world has them.
+    std::unique_ptr<World> hand_world;
+    WorldState start;
+    if (p.physics) {
+      WorldOptions ho;
+      ho.free_hand = true;
+      ho.settle = false;
+      hand_world = std::make_unique<World>(cfg, pool, seed, ho);
+      for (size_t i = 0; i < world.objects().size(); ++i)
+        hand_world->set_object_pose(hand_world->objects()[i],
+                                    world.object_pose(world.objects()[i]));
+      start = hand_world->snapshot();
+    }
+    // A random subset of the candidates.
+    std::vector<size_t> idx(res.candidates.size());
+    for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    Rng pick(seed, 13);
+    const size_t take = std::min(idx.size(), static_cast<size_t>(p.candidates_per_round));
+    for (size_t i = 0; i < take; ++i) std::swap(idx[i], idx[i + pick.below(idx.size() - i)]);
+    for (size_t k = 0; k < take; ++k) {
+      const GraspCandidate& c = res.candidates[idx[k]];
+      const GraspImage im = maker.make(c);
+      for (float v : im.data)
+        ex.images.push_back(static_cast<uint8_t>(std::lround(255.f * std::clamp(v, 0.f, 1.f))));
+      const bool geo = geometric_label(c, truth, pp.gripper);
+      bool phys = false;
+      if (p.physics) {
+        hand_world->restore(start);
+        phys = physics_label(*hand_world, c, pp.gripper, p.physics_params).success;
+      }
+      ex.geometric.push_back(geo);
+      ex.physics.push_back(p.physics ? static_cast<int8_t>(phys) : static_cast<int8_t>(-1));
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) ex.poses.push_back(c.T_world_hand.matrix()(i, j));
+      ex.seeds.push_back(seed);
+      ex.cameras.push_back(static_cast<int8_t>(cams));
+      ex.background.push_back(static_cast<int8_t>(cfg.background.type));
+      ++ex.n;
+      st.geometric_positive += geo;
+      st.physics_positive += phys;
+    }
+    ++st.rounds;
+    if (tty)
+      std::fprintf(stderr, "\rtraining data: round %d/%d, %zu examples, %d physics-positive", r + 1,
+                   p.rounds, ex.n, st.physics_positive);
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  st.examples = static_cast<int>(ex.n);
+  write_h5(path, ex, p.image);
+  return st;
+}
+
+}  // namespace vgrasp::sim
