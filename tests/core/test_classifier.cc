@@ -43,3 +43,18 @@ TEST(Classifier, LogitsMapToAScoreInMinusOneToOne) {
   EXPECT_LE(logits_to_score(-100.f, 100.f), 1.f);
   EXPECT_GE(logits_to_score(100.f, -100.f), -1.f);
 }
+
+TEST(Classifier, TheShippedModelLoadsForTheDescriptorAndScoresInRange) {
+  const std::string path = std::string(VGRASP_SOURCE_DIR) + "/models/classifier/lenet_15ch.onnx";
+  const GraspClassifier c(path, 15, 60);
+  GraspImage blank, ramp;
+  blank.channels = ramp.channels = 15;
+  blank.pixels = ramp.pixels = 60;
+  blank.data.assign(15 * 3600, 0.f);
+  for (int i = 0; i < 15 * 3600; ++i) ramp.data.push_back(static_cast<float>(i % 60) / 59.f);
+  const auto s = c.score({blank, ramp, blank});
+  ASSERT_EQ(s.size(), 3u);
+  for (float v : s) EXPECT_TRUE(v >= -1.f && v <= 1.f);
+  EXPECT_EQ(s[0], s[2]);  // same input, same score
+  EXPECT_THROW(GraspClassifier(path, 3, 60), Error);
+}
