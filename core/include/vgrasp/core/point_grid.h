@@ -20,9 +20,8 @@ class PointGrid {
   template <typename F>
   void radius(const Eigen::Vector3f& c, float radius, F&& f) const {
     const float r2 = radius * radius;
-    const Eigen::Vector3i a = cell_of(c - Eigen::Vector3f::Constant(radius)).cwiseMax(0);
-    const Eigen::Vector3i b =
-        cell_of(c + Eigen::Vector3f::Constant(radius)).cwiseMin(n_ - Eigen::Vector3i::Ones());
+    Eigen::Vector3i a, b;
+    cell_box(c, radius, a, b);
     for (int z = a.z(); z <= b.z(); ++z)
       for (int y = a.y(); y <= b.y(); ++y) {
         const size_t row = (static_cast<size_t>(z) * n_.y() + y) * n_.x();
@@ -39,9 +38,8 @@ class PointGrid {
             F&& f) const {
     const float r2 = radius * radius;
     const float cell = 1.f / inv_, margin = half + 0.8661f * cell;  // half the cell diagonal
-    const Eigen::Vector3i a = cell_of(c - Eigen::Vector3f::Constant(radius)).cwiseMax(0);
-    const Eigen::Vector3i b =
-        cell_of(c + Eigen::Vector3f::Constant(radius)).cwiseMin(n_ - Eigen::Vector3i::Ones());
+    Eigen::Vector3i a, b;
+    cell_box(c, radius, a, b);
     for (int z = a.z(); z <= b.z(); ++z)
       for (int y = a.y(); y <= b.y(); ++y) {
         const size_t row = (static_cast<size_t>(z) * n_.y() + y) * n_.x();
@@ -69,6 +67,12 @@ class PointGrid {
   const std::vector<Eigen::Vector3f>& points() const { return pts_; }
 
  private:
+  // The range of cells [a, b] (clamped to the grid) that a sphere of `radius` about `c` touches.
+  void cell_box(const Eigen::Vector3f& c, float radius, Eigen::Vector3i& a,
+                Eigen::Vector3i& b) const {
+    a = cell_of(c - Eigen::Vector3f::Constant(radius)).cwiseMax(0);
+    b = cell_of(c + Eigen::Vector3f::Constant(radius)).cwiseMin(n_ - Eigen::Vector3i::Ones());
+  }
   Eigen::Vector3i cell_of(const Eigen::Vector3f& p) const {
     return ((p - lo_) * inv_).array().floor().cast<int>();
   }
