@@ -59,6 +59,7 @@ perceive options: --scene, --seed, --cameras, --out, --no-noise as above, and
 
 training-data: rounds of all backgrounds with 1 and 2 cameras -> grasp images + labels (HDF5)
   --rounds K --per-round M --out FILE.h5 [--seed S >= 100000] [--samples N] [--geometric-only]
+  --jobs J            worker processes over rounds (same file for any J)  (default 1)
 
 perception-report: steps I-V on every background x 1 and 2 cameras; prints a Markdown table
   --rounds K          rounds (seeds --seed .. --seed+K-1) per setting       (default 5)
@@ -69,7 +70,7 @@ struct Args {
   uint64_t seed = 1;
   int cameras = 0;
   bool noise = true, reference = false;
-  int samples = 2000, rounds = 5, per_round = 40;
+  int samples = 2000, rounds = 5, per_round = 40, jobs = 1;
   bool geometric_only = false;
   double completeness_height = 0.1;
   std::vector<std::string> objects;
@@ -113,7 +114,10 @@ Args parse(int argc, char** argv) {
       a.noise = false;
     else if (k == "--reference")
       a.reference = true;
-    else if (k == "--geometric-only")
+    else if (k == "--jobs") {
+      a.jobs = static_cast<int>(integer(val()));
+      if (a.jobs <= 0 || a.jobs > 64) throw Error("--jobs: expected 1..64");
+    } else if (k == "--geometric-only")
       a.geometric_only = true;
     else if (k == "--per-round") {
       a.per_round = static_cast<int>(integer(val()));
@@ -383,6 +387,7 @@ int cmd_training_data(const Args& a) {
   p.candidates_per_round = a.per_round;
   p.samples = a.samples;
   p.physics = !a.geometric_only;
+  p.jobs = a.jobs;
   const std::string out = a.out == "out/render" ? "out/training.h5" : a.out;
   fs::create_directories(fs::path(out).parent_path().empty() ? fs::path(".")
                                                              : fs::path(out).parent_path());

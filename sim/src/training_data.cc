@@ -1,10 +1,12 @@
 #include "vgrasp/sim/training_data.h"
 
 #include <hdf5.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/error.h"
@@ -54,20 +56,49 @@ void write_h5(const std::string& path, const Examples& e, const GraspImageParams
   commit_tmp(tmp, path);
 }
 
+// Reads a file written by write_h5 (a worker's shard) back into `e`, appending.
+void append_h5(const std::string& path, Examples& e, const GraspImageParams& ip) {
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) throw Error(path + ": cannot open the worker's HDF5 shard");
+  hsize_t n = 0;
+  {
+    const hid_t ds = H5Dopen2(f, "label_physics", H5P_DEFAULT);
+    const hid_t sp = ds >= 0 ? H5Dget_space(ds) : -1;
+    if (sp >= 0) H5Sget_simple_extent_dims(sp, &n, nullptr);
+    if (sp >= 0) H5Sclose(sp);
+    if (ds >= 0) H5Dclose(ds);
+  }
+  bool ok = true;
+  auto get = [&](const char* name, hid_t type, auto& v, size_t per) {
+    const size_t old = v.size();
+    v.resize(old + n * per);
+    const hid_t ds = H5Dopen2(f, name, H5P_DEFAULT);
+    ok = ok && ds >= 0 &&
+         (n == 0 || H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data() + old) >= 0);
+    if (ds >= 0) H5Dclose(ds);
+  };
+  get("images", H5T_NATIVE_UINT8, e.images,
+      static_cast<size_t>(ip.channels) * ip.pixels * ip.pixels);
+  get("label_physics", H5T_NATIVE_INT8, e.physics, 1);
+  get("label_geometric", H5T_NATIVE_INT8, e.geometric, 1);
+  get("hand_pose", H5T_NATIVE_DOUBLE, e.poses, 16);
+  get("scene_seed", H5T_NATIVE_UINT64, e.seeds, 1);
+  get("cameras", H5T_NATIVE_INT8, e.cameras, 1);
+  get("background", H5T_NATIVE_INT8, e.background, 1);
+  H5Fclose(f);
+  if (!ok) throw Error(path + ": reading the worker's HDF5 shard failed");
+  e.n += n;
+}
+
 }  // namespace
 
-TrainingDataStats generate_training_data(const TrainingDataParams& p, const std::string& path) {
-  if (p.scene_files.empty()) throw Error("training data: no scene files");
-  if (p.rounds <= 0 || p.candidates_per_round <= 0)
-    throw Error("training data: rounds and candidates_per_round must be positive");
-  if (p.first_seed < 100000)
-    throw Error("training data: seeds below 100000 overlap development and evaluation seeds");
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as vgrasp::Error instead
+namespace {
+
+// Rounds [r0, r1) appended to `ex`; `done` is called after each round.
+template <class Done>
+void generate_rounds(const TrainingDataParams& p, int r0, int r1, Examples& ex, Done&& done) {
   EglContext egl;
-  Examples ex;
-  TrainingDataStats st;
-  const bool tty = p.progress && isatty(2);
-  for (int r = 0; r < p.rounds; ++r) {
+  for (int r = r0; r < r1; ++r) {
     const size_t si = static_cast<size_t>(r) % p.scene_files.size();
     SceneConfig cfg = load_scene(p.scene_files[si]);
     const int cams = 1 + static_cast<int>((static_cast<size_t>(r) / p.scene_files.size()) %
@@ -128,18 +159,96 @@ TrainingDataStats generate_training_data(const TrainingDataParams& p, const std:
       ex.cameras.push_back(static_cast<int8_t>(cams));
       ex.background.push_back(static_cast<int8_t>(cfg.background.type));
       ++ex.n;
-      st.geometric_positive += geo;
-      st.physics_positive += phys;
     }
-    ++st.rounds;
+    done();
+  }
+}
+
+TrainingDataStats stats_of(const Examples& ex, int rounds) {
+  TrainingDataStats st;
+  st.rounds = rounds;
+  st.examples = static_cast<int>(ex.n);
+  for (size_t i = 0; i < ex.n; ++i) {
+    st.physics_positive += ex.physics[i] == 1;
+    st.geometric_positive += ex.geometric[i] == 1;
+  }
+  return st;
+}
+
+}  // namespace
+
+TrainingDataStats generate_training_data(const TrainingDataParams& p, const std::string& path) {
+  if (p.scene_files.empty()) throw Error("training data: no scene files");
+  if (p.rounds <= 0 || p.candidates_per_round <= 0)
+    throw Error("training data: rounds and candidates_per_round must be positive");
+  if (p.jobs <= 0 || p.jobs > 64) throw Error("training data: jobs must be in 1..64");
+  if (p.first_seed < 100000)
+    throw Error("training data: seeds below 100000 overlap development and evaluation seeds");
+  for (const auto& f : p.scene_files) load_scene(f);  // bad scene files fail here, once
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as vgrasp::Error instead
+  const bool tty = p.progress && isatty(2);
+  int finished = 0;
+  auto report = [&] {
+    ++finished;
     if (tty)
-      std::fprintf(stderr, "\rtraining data: round %d/%d, %zu examples, %d physics-positive", r + 1,
-                   p.rounds, ex.n, st.physics_positive);
+      std::fprintf(stderr, "\rtraining data: round %d/%d", finished, p.rounds);
+  };
+  Examples ex;
+  const int jobs = std::min(p.jobs, p.rounds);
+  if (jobs == 1) {
+    generate_rounds(p, 0, p.rounds, ex, report);
+  } else {
+    // Worker processes over contiguous blocks of rounds (each with its own EGL context and MuJoCo
+    // worlds); shards are merged in round order, so the file does not depend on the job count.
+    int fds[2];
+    if (pipe(fds) != 0) throw Error("training data: pipe() failed");
+    std::vector<pid_t> pids;
+    std::vector<std::string> shards;
+    for (int j = 0; j < jobs; ++j) {
+      const int r0 = p.rounds * j / jobs, r1 = p.rounds * (j + 1) / jobs;
+      shards.push_back(path + ".part" + std::to_string(j));
+      const pid_t pid = fork();
+      if (pid < 0) throw Error("training data: fork() failed");
+      if (pid == 0) {
+        close(fds[0]);
+        int rc = 0;
+        try {
+          Examples mine;
+          generate_rounds(p, r0, r1, mine, [&] {
+            const char c = 1;
+            (void)!write(fds[1], &c, 1);
+          });
+          write_h5(shards.back(), mine, p.image);
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "training data worker %d: %s\n", j, e.what());
+          rc = 1;
+        }
+        close(fds[1]);
+        _exit(rc);
+      }
+      pids.push_back(pid);
+    }
+    close(fds[1]);
+    char c;
+    while (read(fds[0], &c, 1) == 1) report();
+    close(fds[0]);
+    bool ok = true;
+    for (pid_t pid : pids) {
+      int status = 0;
+      ok = waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0 && ok;
+    }
+    try {
+      if (!ok) throw Error(path + ": a training-data worker failed (see its message above)");
+      for (const auto& s : shards) append_h5(s, ex, p.image);
+    } catch (...) {
+      for (const auto& s : shards) std::filesystem::remove(s);
+      throw;
+    }
+    for (const auto& s : shards) std::filesystem::remove(s);
   }
   if (tty) std::fprintf(stderr, "\n");
-  st.examples = static_cast<int>(ex.n);
   write_h5(path, ex, p.image);
-  return st;
+  return stats_of(ex, p.rounds);
 }
 
 }  // namespace vgrasp::sim

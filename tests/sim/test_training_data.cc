@@ -64,12 +64,19 @@ TEST(TrainingData, ATinyRunWritesImagesAndBothLabelsToHdf5) {
   for (uint8_t v : img) nonzero += v > 0;
   EXPECT_GT(nonzero, 1000u);  // the images are not blank
   H5Fclose(f);
-  // Same parameters, same file contents (deterministic per seed).
+  // Same parameters, same file contents (deterministic per seed), also when two worker processes
+  // share the rounds.
   const auto path2 = path + ".again.h5";
-  generate_training_data(p, path2);
+  TrainingDataParams two = p;
+  two.jobs = 2;
+  generate_training_data(two, path2);
+  EXPECT_FALSE(std::filesystem::exists(path2 + ".part0"));
+  EXPECT_FALSE(std::filesystem::exists(path2 + ".part1"));
   const hid_t f2 = H5Fopen(path2.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   EXPECT_EQ(read<int8_t>(f2, "label_physics", H5T_NATIVE_INT8, 12), phys);
   EXPECT_EQ(read<uint8_t>(f2, "images", H5T_NATIVE_UINT8, 12 * 15 * 3600), img);
+  EXPECT_EQ(read<int8_t>(f2, "label_geometric", H5T_NATIVE_INT8, 12), geo);
+  EXPECT_EQ(read<uint64_t>(f2, "scene_seed", H5T_NATIVE_UINT64, 12), seeds);
   H5Fclose(f2);
   TrainingDataParams bad = p;
   bad.first_seed = 1000;

@@ -23,6 +23,7 @@ struct TrainingDataParams {
   bool physics = true;            // false: geometric labels only (fast)
   GraspImageParams image;
   PhysicsLabelParams physics_params;
+  int jobs = 1;          // worker processes over rounds; the file is the same for any count
   bool progress = true;  // a progress line on stderr when it is a terminal
 };
 
