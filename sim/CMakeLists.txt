@@ -10,10 +10,13 @@ add_library(vgrasp_sim
   src/ground_truth.cc
   src/physics_label.cc
   src/training_data.cc
+  src/arm_kinematics.cc
+  src/arm_motion.cc
+  src/grasp_execution.cc
 )
 target_include_directories(vgrasp_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vgrasp_sim
   PUBLIC vgrasp_core vgrasp_bench
   PRIVATE mujoco::mujoco yaml-cpp assimp::assimp OpenGL::EGL OpenGL::OpenGL Threads::Threads
-          ${HDF5_C_LIBRARIES})
-target_include_directories(vgrasp_sim PRIVATE ${HDF5_C_INCLUDE_DIRS})
+          ${HDF5_C_LIBRARIES} ${OMPL_LIBRARIES})
+target_include_directories(vgrasp_sim PRIVATE ${HDF5_C_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})

@@ -9,3 +9,6 @@ target_compile_definitions(vgrasp_bench_sim PRIVATE VGRASP_SOURCE_DIR="${VGRASP_
 add_executable(vgrasp_bench_perception bench_perception.cc)
 target_link_libraries(vgrasp_bench_perception PRIVATE vgrasp_sim)
 target_compile_definitions(vgrasp_bench_perception PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
+add_executable(vgrasp_bench_classifier bench_classifier.cc)
+target_link_libraries(vgrasp_bench_classifier PRIVATE vgrasp_sim)
+target_compile_definitions(vgrasp_bench_classifier PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")

@@ -12,6 +12,10 @@ PACKAGES=(
   libeigen3-dev libpcl-dev liboctomap-dev libopencv-dev libassimp-dev
   # configuration, logging, results
   libyaml-cpp-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libhdf5-dev
+  # motion planning (the fallback when a straight joint-space path collides)
+  libompl-dev
+  # result figures
+  python3-matplotlib
   # classifier training (Debian's PyTorch, run with /usr/bin/python3) and its data
   python3-torch python3-onnx python3-h5py python3-numpy
   # tests and benchmarks

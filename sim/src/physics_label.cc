@@ -4,26 +4,10 @@
 
 #include <cmath>
 
+#include "finger_contacts.h"
 #include "vgrasp/core/error.h"
 
 namespace vgrasp::sim {
-
-namespace {
-// KG-2 geometry in its base frame (models/mico2_kg2/README.md): proximal axes 0.11482 m below the
-// base, two phalanges of 0.044 m: the fingertips of parallel fingers are 0.2028 m below the base.
-constexpr double kTipDepth = 0.11482 + 0.088;
-}  // namespace
-
-Eigen::Isometry3d hand_base_pose(const Eigen::Isometry3d& T_world_hand, const GripperGeometry& g) {
-  // Hand x (approach) = base -z, hand y (closing) = base y, hand z = base x; the hand's palm plane
-  // sits g.depth above the fingertips.
-  Eigen::Isometry3d T_base_hand = Eigen::Isometry3d::Identity();
-  T_base_hand.linear().col(0) = Eigen::Vector3d(0, 0, -1);
-  T_base_hand.linear().col(1) = Eigen::Vector3d(0, 1, 0);
-  T_base_hand.linear().col(2) = Eigen::Vector3d(1, 0, 0);
-  T_base_hand.translation() = Eigen::Vector3d(0, 0, -(kTipDepth - g.depth));
-  return T_world_hand * T_base_hand.inverse();
-}
 
 PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperGeometry& g,
                            const PhysicsLabelParams& p) {
@@ -72,23 +56,7 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
       mj_step(m, d);
     }
   };
-  // Objects touching each finger (pads and proximal phalanges).
-  auto touching = [&](int object_id) {
-    bool f1 = false, f2 = false;
-    for (int i = 0; i < d->ncon; ++i) {
-      const mjContact& con = d->contact[i];
-      for (int side = 0; side < 2; ++side) {
-        const int mine = side ? con.geom2 : con.geom1, other = side ? con.geom1 : con.geom2;
-        if (world.object_of_geom(other) != object_id) continue;
-        const char* b = mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[mine]);
-        if (!b) continue;
-        const std::string body(b);
-        f1 |= body == "finger_1" || body == "finger_tip_1";
-        f2 |= body == "finger_2" || body == "finger_tip_2";
-      }
-    }
-    return f1 && f2;
-  };
+  auto touching = [&](int object_id) { return detail::touched_by_both_fingers(world, object_id); };
   std::vector<double> z0;
   for (const auto& o : world.objects()) z0.push_back(world.object_pose(o).translation().z());
 

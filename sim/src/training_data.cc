@@ -192,6 +192,8 @@ TrainingDataStats generate_training_data(const TrainingDataParams& p, const std:
     ++finished;
     if (tty)
       std::fprintf(stderr, "\rtraining data: round %d/%d", finished, p.rounds);
+    else if (p.progress && (finished % std::max(1, p.rounds / 20) == 0 || finished == p.rounds))
+      std::fprintf(stderr, "training data: round %d/%d\n", finished, p.rounds);  // for log files
   };
   Examples ex;
   const int jobs = std::min(p.jobs, p.rounds);

@@ -23,8 +23,10 @@ class GraspClassifier {
   GraspClassifier(const GraspClassifier&) = delete;
   GraspClassifier& operator=(const GraspClassifier&) = delete;
 
-  // Scores in [-1, 1], one per image, in batches of at most `batch`.
-  std::vector<float> score(const std::vector<GraspImage>& images, int batch = 256) const;
+  // Scores in [-1, 1], one per image, in batches of at most `batch`. Chunks of 32 keep OpenCV's
+  // buffers in cache: 400 images go 1.6x faster in chunks of 32 than in one batch
+  // (bench/BENCHMARKS.md, vgrasp_bench_classifier).
+  std::vector<float> score(const std::vector<GraspImage>& images, int batch = 32) const;
 
   const std::string& path() const { return path_; }
 

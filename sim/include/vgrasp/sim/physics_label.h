@@ -9,6 +9,7 @@
 
 #include "vgrasp/core/candidates.h"
 #include "vgrasp/core/gripper.h"
+#include "vgrasp/sim/hand_frame.h"
 #include "vgrasp/sim/world.h"
 
 namespace vgrasp::sim {
@@ -30,10 +31,6 @@ struct PhysicsLabel {
   double object_rise = 0.0;  // m that object rose
   std::string outcome;       // "lifted", "closed on nothing", "dropped", "collided on approach"
 };
-
-// The pose of the hand model's base (link_6 frame) that puts the GPD-style hand frame of `g`
-// (gripper.h) at T_world_hand.
-Eigen::Isometry3d hand_base_pose(const Eigen::Isometry3d& T_world_hand, const GripperGeometry& g);
 
 // Runs one labelling trial in `world` (which must be built with free_hand) and leaves it moved;
 // snapshot() / restore() around calls to label several candidates in one scene.

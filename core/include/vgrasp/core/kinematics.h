@@ -1,0 +1,52 @@
+// The arm as the detector sees it (DESIGN.md §2: core/ never includes MuJoCo): forward and inverse
+// kinematics of the hand frame (gripper.h: x approach, y closing, origin at the palm), the
+// Jacobian, and the two arm terms of the paper's cost function (§3.3, eq. 2) — manipulability in
+// the approach direction (Yoshikawa [20]) and the similarity of the grasp configuration to the
+// current one. sim/ implements it on the MuJoCo model; the hardware backend can reuse that model.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <vector>
+
+namespace vgrasp {
+
+using JointVector = Eigen::Matrix<double, 6, 1>;  // rad, joints 1..6 of the Mico2
+using Jacobian = Eigen::Matrix<double, 6, 6>;     // rows: linear (m/rad), angular (rad/rad)
+
+class Kinematics {
+ public:
+  virtual ~Kinematics() = default;
+  // T_world_hand of the hand frame for joint angles q.
+  virtual Eigen::Isometry3d forward(const JointVector& q) const = 0;
+  // Geometric Jacobian of the hand frame's origin, in world coordinates.
+  virtual Jacobian jacobian(const JointVector& q) const = 0;
+  // A solution within the joint limits that puts the hand frame at T_world_hand, the one closest
+  // to `current` among those found from several starts; nullopt when the pose is unreachable.
+  virtual std::optional<JointVector> inverse(const Eigen::Isometry3d& T_world_hand,
+                                             const JointVector& current) const = 0;
+};
+
+// The two-finger hand is symmetric under a half turn about its approach axis, so a grasp can be
+// reached in either of two hand orientations. The IK solution of the nearer one (to `current`),
+// and the hand pose it realises; nullopt when neither is reachable.
+struct GraspIk {
+  JointVector q;
+  Eigen::Isometry3d T_world_hand;
+};
+std::optional<GraspIk> solve_grasp_ik(const Kinematics& k, const Eigen::Isometry3d& T_world_hand,
+                                      const JointVector& current);
+
+// Yoshikawa's velocity manipulability along unit direction u (world): the hand speed along u per
+// unit joint speed, 1 / sqrt(u^T (J_v J_v^T)^-1 u), J_v the linear rows. 0 at a singularity.
+double directional_manipulability(const Jacobian& J, const Eigen::Vector3d& u);
+
+// Paper §3.3: S_arm_config = 1 - sum_m |u_m - x_m| / pi, u the grasp configuration, x the current
+// one, angle differences wrapped to [-pi, pi]. Not clamped: the paper calls its range [0, 1] but a
+// 6-joint sum can exceed pi; min-max normalisation over the candidates makes the scale moot.
+double arm_config_similarity(const JointVector& u, const JointVector& x);
+
+// Joint-space distance with wrapped angle differences (rad, sum of absolute values).
+double joint_distance(const JointVector& a, const JointVector& b);
+
+}  // namespace vgrasp

@@ -1,0 +1,45 @@
+#include "vgrasp/core/kinematics.h"
+
+#include <cmath>
+
+namespace vgrasp {
+
+namespace {
+double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
+}  // namespace
+
+std::optional<GraspIk> solve_grasp_ik(const Kinematics& k, const Eigen::Isometry3d& T_world_hand,
+                                      const JointVector& current) {
+  std::optional<GraspIk> best;
+  Eigen::Isometry3d T = T_world_hand;
+  for (int flip = 0; flip < 2; ++flip) {
+    if (flip) T.linear() = T_world_hand.linear() * Eigen::Vector3d(1, -1, -1).asDiagonal();
+    const auto q = k.inverse(T, current);
+    if (q && (!best || joint_distance(*q, current) < joint_distance(best->q, current)))
+      best = GraspIk{*q, T};
+  }
+  return best;
+}
+
+double directional_manipulability(const Jacobian& J, const Eigen::Vector3d& u) {
+  const Eigen::Matrix<double, 3, 6> Jv = J.topRows<3>();
+  const Eigen::Matrix3d A = Jv * Jv.transpose();
+  Eigen::LDLT<Eigen::Matrix3d> ldlt(A);
+  // A is positive semi-definite; near a singularity in u the quadratic form blows up.
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return 0.0;
+  const double q = u.normalized().dot(ldlt.solve(u.normalized()));
+  if (!std::isfinite(q) || q <= 0.0) return 0.0;
+  return 1.0 / std::sqrt(q);
+}
+
+double joint_distance(const JointVector& a, const JointVector& b) {
+  double s = 0;
+  for (int i = 0; i < 6; ++i) s += std::abs(wrap(a[i] - b[i]));
+  return s;
+}
+
+double arm_config_similarity(const JointVector& u, const JointVector& x) {
+  return 1.0 - joint_distance(u, x) / M_PI;
+}
+
+}  // namespace vgrasp

@@ -1,0 +1,48 @@
+// The Mico2's kinematics on the MuJoCo model of a World (issue 5): forward kinematics, the hand
+// frame's Jacobian, and a numerical IK (damped least squares from several starts, joint limits
+// respected, the solution closest to the current configuration). Implements core's Kinematics
+// interface so the detectors never see MuJoCo.
+#pragma once
+
+#include <memory>
+
+#include "vgrasp/core/gripper.h"
+#include "vgrasp/core/kinematics.h"
+#include "vgrasp/sim/world.h"
+
+namespace vgrasp::sim {
+
+struct IkParams {
+  double position_tolerance = 0.0005;  // m
+  double angle_tolerance = 0.005;      // rad (0.29°)
+  int max_iterations = 60;             // per start
+  int starts = 8;                      // the current configuration, then fixed pseudo-random ones
+  double damping = 0.02;               // lambda of damped least squares
+};
+
+// Uses the World's model (which must outlive it) with its own mjData: it never moves the world.
+// Not thread-safe: one instance per thread.
+class ArmKinematics final : public Kinematics {
+ public:
+  ArmKinematics(const World& world, const GripperGeometry& g, const IkParams& p = {});
+  ~ArmKinematics() override;
+  Eigen::Isometry3d forward(const JointVector& q) const override;
+  Jacobian jacobian(const JointVector& q) const override;
+  std::optional<JointVector> inverse(const Eigen::Isometry3d& T_world_hand,
+                                     const JointVector& current) const override;
+  JointVector lower() const;  // joint limits (rad); +-inf-free: continuous joints get +-2 pi
+  JointVector upper() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The arm's joint angles in a World's current state, and their qpos / dof / actuator addresses.
+JointVector arm_joints(const World& world);
+struct ArmAddresses {
+  int qpos[6], dof[6], actuator[6], gripper_actuator, link6_body;
+};
+ArmAddresses arm_addresses(const World& world);
+
+}  // namespace vgrasp::sim

@@ -1,0 +1,63 @@
+// Grasp execution with the simulated Mico2 + KG-2 (issue 5, DESIGN.md §1 Backend::execute): plan
+// (IK of pre-grasp, approach, lift and drop poses; joint-space paths, OMPL where a straight path
+// collides), then move under the arm's own actuators through the physics — park -> pre-grasp ->
+// approach -> close -> lift -> carry over the box -> open -> park. Nothing is written to joint
+// positions and the object is held by contacts and friction alone. The outcome is judged from
+// simulation ground truth.
+#pragma once
+
+#include <string>
+
+#include "vgrasp/core/gripper.h"
+#include "vgrasp/core/kinematics.h"
+#include "vgrasp/sim/arm_motion.h"
+#include "vgrasp/sim/world.h"
+
+namespace vgrasp::sim {
+
+enum class ExecutionOutcome {
+  Success,               // the grasped object ended in the box
+  PlanningFailure,       // no IK or no collision-free path: the arm did not move
+  CollidedOnApproach,    // the arm or hand hit the background, the box or another object
+  TouchedBeforeClosing,  // the target was pushed before the fingers closed
+  ClosedOnNothing,       // no object between both fingers after closing
+  DroppedWhileCarrying,  // held after closing, but not in the box at the end
+};
+const char* outcome_name(ExecutionOutcome o);  // "success", "planning failure", ...
+
+struct ExecutionParams {
+  double pregrasp = 0.06;         // m back along the approach (the thesis's pre-grasp; VGN 5 cm)
+  double joint_speed = 0.7;       // rad/s, fastest joint in transit (Mico2: ~0.8 rad/s, facts §1)
+  double approach_speed = 0.05;   // m/s along the approach and the lift
+  double close_time = 0.8;        // s
+  double close_ctrl = 1.45;       // rad, the gripper command when closed (range 0..1.51)
+  double lift = 0.10;             // m straight up after closing
+  double drop_height = 0.12;      // m of the palm above the box rim when releasing
+  double open_time = 0.6;         // s with the fingers opening over the box
+  double settle_time = 0.4;       // s after release before judging
+  double push_tolerance = 0.005;  // m the target may move before closing (pads grazing it)
+  double penetration = 0.001;     // m of robot/world overlap that counts as a collision
+  PlannerParams planner;
+};
+
+struct ExecutionResult {
+  ExecutionOutcome outcome = ExecutionOutcome::PlanningFailure;
+  std::string detail;         // e.g. "no IK for the pre-grasp pose"
+  int target = 0;             // 1-based id of the object nearest the grasp centre (0: none)
+  int held = 0;               // object between both fingers after closing (0: none)
+  bool used_planner = false;  // some transit needed OMPL
+  double sim_time = 0.0;      // s simulated
+  double slip = 0.0;          // m the held object moved relative to the hand from close to release
+};
+
+// Executes the grasp whose hand frame is T_world_hand (gripper.h) with arm configuration q_grasp
+// (from Kinematics::inverse). Leaves the world after the attempt with the arm back at the park
+// pose. Deterministic per world state and `seed`.
+ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_hand,
+                              const GripperGeometry& g, uint64_t seed,
+                              const ExecutionParams& p = {});
+
+// True when the object rests inside the drop box's inner volume.
+bool object_in_box(const World& world, const PlacedObject& o);
+
+}  // namespace vgrasp::sim

@@ -1,0 +1,33 @@
+// Where the GPD-style hand frame (core/gripper.h: x approach, y closing, origin on the palm plane)
+// sits on the KG-2: relative to link_6 of the Mico2, which is also the base of the free hand model
+// (models/kg2_hand). The arm's IK, grasp execution and the physics labels all use this one place.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include "vgrasp/core/gripper.h"
+
+namespace vgrasp::sim {
+
+// KG-2 geometry in its base frame (models/mico2_kg2/README.md): proximal axes 0.11482 m below the
+// base, two phalanges of 0.044 m: the fingertips of parallel fingers are 0.2028 m below the base.
+constexpr double kTipDepth = 0.11482 + 0.088;
+
+// T_link6_hand: hand x (approach) = link_6 -z, hand y (closing) = link_6 y, hand z = link_6 x; the
+// palm plane sits g.depth above the fingertips.
+inline Eigen::Isometry3d T_link6_hand(const GripperGeometry& g) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = Eigen::Vector3d(0, 0, -1);
+  T.linear().col(1) = Eigen::Vector3d(0, 1, 0);
+  T.linear().col(2) = Eigen::Vector3d(1, 0, 0);
+  T.translation() = Eigen::Vector3d(0, 0, -(kTipDepth - g.depth));
+  return T;
+}
+
+// The pose of link_6 (or the free hand's base) that puts the hand frame at T_world_hand.
+inline Eigen::Isometry3d hand_base_pose(const Eigen::Isometry3d& T_world_hand,
+                                        const GripperGeometry& g) {
+  return T_world_hand * T_link6_hand(g).inverse();
+}
+
+}  // namespace vgrasp::sim

@@ -1,0 +1,163 @@
+#include "vgrasp/sim/arm_kinematics.h"
+
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <limits>
+
+#include "vgrasp/core/error.h"
+#include "vgrasp/core/random.h"
+#include "vgrasp/sim/hand_frame.h"
+
+namespace vgrasp::sim {
+
+ArmAddresses arm_addresses(const World& world) {
+  const mjModel* m = world.model();
+  ArmAddresses a{};
+  for (int j = 0; j < 6; ++j) {
+    const std::string n = "joint_" + std::to_string(j + 1);
+    const int jid = mj_name2id(m, mjOBJ_JOINT, n.c_str());
+    const int aid = mj_name2id(m, mjOBJ_ACTUATOR, n.c_str());
+    if (jid < 0 || aid < 0)
+      throw Error("arm: the world has no Mico2 joint or actuator '" + n + "' (free-hand world?)");
+    a.qpos[j] = m->jnt_qposadr[jid];
+    a.dof[j] = m->jnt_dofadr[jid];
+    a.actuator[j] = aid;
+  }
+  a.gripper_actuator = mj_name2id(m, mjOBJ_ACTUATOR, "gripper");
+  a.link6_body = mj_name2id(m, mjOBJ_BODY, "link_6");
+  if (a.gripper_actuator < 0 || a.link6_body < 0) throw Error("arm: no gripper actuator or link_6");
+  return a;
+}
+
+JointVector arm_joints(const World& world) {
+  const ArmAddresses a = arm_addresses(world);
+  JointVector q;
+  for (int j = 0; j < 6; ++j) q[j] = world.data()->qpos[a.qpos[j]];
+  return q;
+}
+
+struct ArmKinematics::Impl {
+  const mjModel* m;
+  mjData* d;
+  ArmAddresses a;
+  Eigen::Isometry3d T_link6_hand;
+  IkParams p;
+  JointVector lo, hi;
+  std::vector<JointVector> starts;  // fixed pseudo-random starts, drawn once
+
+  void set(const JointVector& q) const {
+    for (int j = 0; j < 6; ++j) d->qpos[a.qpos[j]] = q[j];
+    mj_kinematics(m, d);
+  }
+  Eigen::Isometry3d hand() const {  // after set()
+    const int b = a.link6_body;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
+    T.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b);
+    return T * T_link6_hand;
+  }
+  Jacobian jac(const Eigen::Vector3d& point) const {  // after set(); mj_jac needs xanchor/xaxis
+    mj_comPos(m, d);
+    std::vector<mjtNum> jp(3 * m->nv), jr(3 * m->nv);
+    mj_jac(m, d, jp.data(), jr.data(), point.data(), a.link6_body);
+    Jacobian J;
+    for (int r = 0; r < 3; ++r)
+      for (int j = 0; j < 6; ++j) {
+        J(r, j) = jp[r * m->nv + a.dof[j]];
+        J(r + 3, j) = jr[r * m->nv + a.dof[j]];
+      }
+    return J;
+  }
+};
+
+ArmKinematics::ArmKinematics(const World& world, const GripperGeometry& g, const IkParams& p)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& I = *impl_;
+  I.m = world.model();
+  I.d = mj_makeData(I.m);
+  mj_copyData(I.d, I.m, world.data());
+  I.a = arm_addresses(world);
+  I.T_link6_hand = T_link6_hand(g);
+  I.p = p;
+  for (int j = 0; j < 6; ++j) {
+    const int jid = I.m->dof_jntid[I.a.dof[j]];
+    if (I.m->jnt_limited[jid]) {
+      I.lo[j] = I.m->jnt_range[2 * jid];
+      I.hi[j] = I.m->jnt_range[2 * jid + 1];
+    } else {
+      I.lo[j] = -std::numeric_limits<double>::infinity();
+      I.hi[j] = std::numeric_limits<double>::infinity();
+    }
+  }
+  Rng rng(12345, 1);  // fixed: the IK is a function of its inputs only
+  for (int s = 1; s < std::max(1, p.starts); ++s) {
+    JointVector q;
+    for (int j = 0; j < 6; ++j) {
+      const double lo = std::isfinite(I.lo[j]) ? I.lo[j] : 0.0;
+      const double hi = std::isfinite(I.hi[j]) ? I.hi[j] : 2 * M_PI;
+      q[j] = lo + (hi - lo) * rng.uniform();
+    }
+    I.starts.push_back(q);
+  }
+}
+
+ArmKinematics::~ArmKinematics() { mj_deleteData(impl_->d); }
+
+Eigen::Isometry3d ArmKinematics::forward(const JointVector& q) const {
+  impl_->set(q);
+  return impl_->hand();
+}
+
+Jacobian ArmKinematics::jacobian(const JointVector& q) const {
+  impl_->set(q);
+  return impl_->jac(impl_->hand().translation());
+}
+
+JointVector ArmKinematics::lower() const { return impl_->lo; }
+JointVector ArmKinematics::upper() const { return impl_->hi; }
+
+std::optional<JointVector> ArmKinematics::inverse(const Eigen::Isometry3d& T_world_hand,
+                                                  const JointVector& current) const {
+  const Impl& I = *impl_;
+  std::optional<JointVector> best;
+  double best_dist = std::numeric_limits<double>::infinity();
+  const double lambda2 = I.p.damping * I.p.damping;
+  for (int s = 0; s < std::max(1, I.p.starts); ++s) {
+    JointVector q = s == 0 ? current : I.starts[static_cast<size_t>(s - 1)];
+    bool converged = false;
+    for (int it = 0; it < I.p.max_iterations; ++it) {
+      I.set(q);
+      const Eigen::Isometry3d T = I.hand();
+      Eigen::Matrix<double, 6, 1> e;
+      e.head<3>() = T_world_hand.translation() - T.translation();
+      const Eigen::AngleAxisd aa(T_world_hand.linear() * T.linear().transpose());
+      e.tail<3>() = aa.angle() * aa.axis();
+      if (e.head<3>().norm() < I.p.position_tolerance &&
+          std::abs(aa.angle()) < I.p.angle_tolerance) {
+        converged = true;
+        break;
+      }
+      const Jacobian J = I.jac(T.translation());
+      const Eigen::Matrix<double, 6, 6> A = J * J.transpose() + lambda2 * Jacobian::Identity();
+      JointVector dq = J.transpose() * A.ldlt().solve(e);
+      const double step = dq.cwiseAbs().maxCoeff();
+      if (step > 0.3) dq *= 0.3 / step;  // keep steps small where the linearisation holds
+      q += dq;
+      for (int j = 0; j < 6; ++j) q[j] = std::clamp(q[j], I.lo[j], I.hi[j]);
+    }
+    if (!converged) continue;
+    // Continuous joints: the equivalent angle nearest the current one.
+    for (int j = 0; j < 6; ++j)
+      if (!std::isfinite(I.lo[j])) q[j] = current[j] + std::remainder(q[j] - current[j], 2 * M_PI);
+    const double dist = joint_distance(q, current);
+    if (dist < best_dist) {
+      best_dist = dist;
+      best = q;
+    }
+    if (s == 0) break;  // converged from the current configuration: the nearest branch
+  }
+  return best;
+}
+
+}  // namespace vgrasp::sim

@@ -1,0 +1,77 @@
+// Benchmark of paper step VI (issue 4): grasp images per second (core/grasp_image.h) on the
+// candidates of a rendered round, and classifier images per second (core/classifier.h, the shipped
+// ONNX LeNet through OpenCV dnn) for batches the size the paper's method feeds (~130 survivors) and
+// the reference feeds (~400), with 1 and 2 threads. Medians over repetitions.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "bench_util.h"
+#include "vgrasp/core/classifier.h"
+#include "vgrasp/core/grasp_image.h"
+#include "vgrasp/core/perception.h"
+#include "vgrasp/sim/egl_context.h"
+#include "vgrasp/sim/sim_backend.h"
+#include "vgrasp/sim/world.h"
+
+using namespace vgrasp;
+using namespace vgrasp::benchutil;
+
+int main(int argc, char** argv) {
+  const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 10;
+  const std::string root = VGRASP_SOURCE_DIR;
+  const std::string model = root + "/models/classifier/lenet_15ch.onnx";
+  sim::EglContext egl;
+  const sim::SceneConfig cfg = sim::load_scene(root + "/scenes/steps.yaml");
+  const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+  sim::World world(cfg, pool, 200);
+  sim::SimBackend be(world, egl);
+  const auto obs = be.observe();
+  PerceptionParams pp;
+  pp.apply_visibility_filters = false;
+  Rng rng(200, 11);
+  const PerceptionResult res = perceive(obs.frames, pp, rng);
+  if (res.candidates.empty()) {
+    std::fprintf(stderr, "no candidates in the benchmark round\n");
+    return 1;
+  }
+  std::printf("vgrasp classifier benchmark: steps seed 200, %zu candidates, %d repetitions\n",
+              res.candidates.size(), reps);
+  std::printf("model %s\n\n", model.c_str());
+
+  const GraspImageMaker maker(res.mapped_cloud, res.normals, *res.map, pp.gripper, {});
+  std::vector<GraspImage> images;
+  std::vector<double> t_img;
+  for (int r = 0; r < reps; ++r) {
+    images.clear();
+    const auto a = clk::now();
+    for (const auto& c : res.candidates) images.push_back(maker.make(c));
+    t_img.push_back(ms_since(a));
+  }
+  const double img_ms = median(t_img) / static_cast<double>(res.candidates.size());
+  std::printf("grasp images (15 x 60 x 60), 1 thread: %.3f ms each, %.0f images/s\n\n", img_ms,
+              1000.0 / img_ms);
+
+  std::printf("%-8s %8s %8s %14s %14s\n", "threads", "batch", "chunk", "ms per batch", "images/s");
+  for (int threads : {1, 2}) {
+    const GraspClassifier clf(model, 15, 60, threads);
+    for (int batch : {130, 400})
+      for (int chunk : {32, 64, batch}) {
+        std::vector<GraspImage> b;
+        for (int i = 0; i < batch; ++i) b.push_back(images[static_cast<size_t>(i) % images.size()]);
+        clf.score(b, chunk);  // warm-up: OpenCV dnn allocates its buffers on the first call
+        std::vector<double> t;
+        for (int r = 0; r < reps; ++r) {
+          const auto a = clk::now();
+          const auto s = clf.score(b, chunk);
+          t.push_back(ms_since(a));
+          if (s.size() != b.size()) return 1;
+        }
+        const double m = median(t);
+        std::printf("%-8d %8d %8d %14.1f %14.0f\n", threads, batch, chunk, m, 1000.0 * batch / m);
+      }
+  }
+  return 0;
+}
