@@ -12,6 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "vgrasp/bench/experiment.h"
+#include "vgrasp/core/atomic_file.h"
+#include "vgrasp/core/classifier.h"
 #include "vgrasp/core/cloud.h"
 #include "vgrasp/core/completeness.h"
 #include "vgrasp/core/error.h"
@@ -25,6 +28,7 @@
 #include "vgrasp/sim/object_pool.h"
 #include "vgrasp/sim/scene_config.h"
 #include "vgrasp/sim/sim_backend.h"
+#include "vgrasp/sim/sim_round.h"
 #include "vgrasp/sim/training_data.h"
 #include "vgrasp/sim/world.h"
 
@@ -36,6 +40,9 @@ namespace {
 const char* kUsage = R"(usage: vgrasp <command> [options]
 
 commands:
+  experiment  the paper's clearing experiments (§4.2-4.3): stages of background x cameras x
+              detector, rounds of trials executed by the simulated arm; writes the trial log and
+              Table 2 (Markdown, CSV) and prints the table
   render   build a scene from a seed, render its cameras, write images, clouds and camera JSON
   training-data      grasp images and labels from simulation for the classifier (HDF5)
   perception-report  the per-setting table of steps I-V (completeness, filters, survivors)
@@ -57,6 +64,21 @@ perceive options: --scene, --seed, --cameras, --out, --no-noise as above, and
   --reference         no v-cloud filters (the reference method's candidate set)
   --completeness-height H  top of the field volume for eq. 3 (m)            (default 0.1)
 
+experiment options (lists are comma-separated):
+  --backgrounds L     steps,pillars,tabletop                               (default steps)
+  --cameras L         1,2                                                  (default 1)
+  --detectors L       vcloud,gpd,gpd-heuristic                             (default vcloud,gpd)
+  --rounds K          rounds per stage (paper: 10)                         (default 2)
+  --trials T          trials per round (paper: 10)                         (default 10)
+  --seed S            round k uses seed S+k; evaluation seeds are >= 1000  (default 1000)
+  --protocol P        paper, thesis (until clear / 3 failures / 3 empty detections) or vgn
+  --jobs J            worker processes over rounds (same log for any J)    (default 1)
+  --weights a,b,c,d   eq. 2 weights: visibility, classifier, manipulability, arm config
+                      (paper §3.3: 0.4,0.4,0.1,0.1; must sum to 1)
+  --samples N, --no-noise, --out DIR (default results/experiment), --model FILE.onnx
+  --full              the paper's 12 stages: all backgrounds x 1,2 cameras x vcloud,gpd, 10 rounds
+  A killed run resumes: run the same command again (finished rounds are kept in DIR/rounds).
+
 training-data: rounds of all backgrounds with 1 and 2 cameras -> grasp images + labels (HDF5)
   --rounds K --per-round M --out FILE.h5 [--seed S >= 100000] [--samples N] [--geometric-only]
   --jobs J            worker processes over rounds (same file for any J)  (default 1)
@@ -74,7 +96,25 @@ struct Args {
   bool geometric_only = false;
   double completeness_height = 0.1;
   std::vector<std::string> objects;
+  std::vector<std::string> backgrounds{"steps"}, detectors{"vcloud", "gpd"};
+  std::vector<int> camera_list{1};
+  int trials = 10;
+  bool rounds_set = false, full = false;
+  std::string protocol = "paper", model, weights;
 };
+
+std::vector<std::string> split(const std::string& v) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : v + ",") {
+    if (c == ',') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else
+      cur += c;
+  }
+  return out;
+}
 
 std::string scene_path(const std::string& s) {
   if (fs::exists(s)) return s;
@@ -106,9 +146,18 @@ Args parse(int argc, char** argv) {
       const long long s = integer(val());
       if (s < 0) throw Error("--seed: expected a non-negative integer");
       a.seed = static_cast<uint64_t>(s);
-    } else if (k == "--cameras")
-      a.cameras = static_cast<int>(integer(val()));
-    else if (k == "--out")
+    } else if (k == "--cameras") {
+      const std::string v = val();
+      a.camera_list.clear();
+      for (const auto& c : split(v)) {
+        char* end = nullptr;
+        const long n = std::strtol(c.c_str(), &end, 10);
+        if (*end || n < 1 || n > 2) throw Error("--cameras: expected 1, 2 or 1,2, got '" + v + "'");
+        a.camera_list.push_back(static_cast<int>(n));
+      }
+      if (a.camera_list.empty()) throw Error("--cameras: expected 1, 2 or 1,2");
+      a.cameras = a.camera_list.front();
+    } else if (k == "--out")
       a.out = val();
     else if (k == "--no-noise")
       a.noise = false;
@@ -126,6 +175,7 @@ Args parse(int argc, char** argv) {
       a.samples = static_cast<int>(integer(val()));
       if (a.samples <= 0 || a.samples > 100000) throw Error("--samples: expected 1..100000");
     } else if (k == "--rounds") {
+      a.rounds_set = true;
       a.rounds = static_cast<int>(integer(val()));
       if (a.rounds <= 0 || a.rounds > 1000) throw Error("--rounds: expected 1..1000");
     } else if (k == "--completeness-height") {
@@ -134,6 +184,21 @@ Args parse(int argc, char** argv) {
       a.completeness_height = std::strtod(v.c_str(), &end);
       if (v.empty() || *end || !(a.completeness_height > 0.01 && a.completeness_height < 1.0))
         throw Error("--completeness-height: expected metres in (0.01, 1), got '" + v + "'");
+    } else if (k == "--backgrounds")
+      a.backgrounds = split(val());
+    else if (k == "--detectors")
+      a.detectors = split(val());
+    else if (k == "--protocol")
+      a.protocol = val();
+    else if (k == "--model")
+      a.model = val();
+    else if (k == "--weights")
+      a.weights = val();
+    else if (k == "--full")
+      a.full = true;
+    else if (k == "--trials") {
+      a.trials = static_cast<int>(integer(val()));
+      if (a.trials <= 0 || a.trials > 1000) throw Error("--trials: expected 1..1000");
     } else if (k == "--dump-mjcf")
       a.dump = val();
     else if (k == "--objects") {
@@ -402,6 +467,89 @@ int cmd_training_data(const Args& a) {
   return 0;
 }
 
+int cmd_experiment(Args a) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (a.full) {
+    a.backgrounds = {"steps", "pillars", "tabletop"};
+    a.camera_list = {1, 2};
+    a.detectors = {"vcloud", "gpd"};
+    if (!a.rounds_set) a.rounds = 10;
+  } else if (!a.rounds_set) {
+    a.rounds = 2;
+  }
+  // Everything is checked before the first trial runs.
+  bench::ExperimentParams p;
+  p.protocol = bench::protocol_from_name(a.protocol);
+  p.rounds = a.rounds;
+  p.trials = a.trials;
+  p.first_seed = a.seed == 1 ? 1000 : a.seed;  // 1 is the render default; experiments evaluate
+  p.jobs = a.jobs;
+  p.validate();
+  std::vector<bench::StageSpec> stages;
+  const std::string scenes = (fs::path(VGRASP_SOURCE_DIR) / "scenes").string();
+  for (const auto& b : a.backgrounds) {
+    sim::SceneConfig cfg = sim::load_scene(sim::scene_file(scenes, b));
+    for (int c : a.camera_list) {
+      if (c > static_cast<int>(cfg.cameras.size()))
+        throw Error("--cameras: background '" + b + "' has " + std::to_string(cfg.cameras.size()) +
+                    " camera(s), not " + std::to_string(c));
+      for (const auto& d : a.detectors) stages.push_back({b, c, detector_from_name(d)});
+    }
+    // The drop box must be reachable: IK of the release pose over it, before any trial.
+    const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+    sim::WorldOptions wo;
+    wo.num_objects = 0;
+    wo.settle = false;
+    sim::World w(cfg, pool, p.first_seed, wo);
+    if (!sim::drop_pose_reachable(w, GripperGeometry{}, sim::ExecutionParams{}))
+      throw input_error(sim::scene_file(scenes, b), "box.center",
+                        "the arm cannot reach over the drop box from its base");
+  }
+  bench::DetectorSetup ds;
+  ds.model_path = a.model.empty()
+                      ? (fs::path(VGRASP_SOURCE_DIR) / "models/classifier/lenet_15ch.onnx").string()
+                      : a.model;
+  ds.params.perception.candidates.num_samples = a.samples;
+  if (!a.weights.empty()) {
+    const auto w = split(a.weights);
+    if (w.size() != 4)
+      throw Error("--weights: expected four comma-separated numbers, got '" + a.weights + "'");
+    double v[4];
+    for (int i = 0; i < 4; ++i) {
+      char* end = nullptr;
+      v[i] = std::strtod(w[i].c_str(), &end);
+      if (*end) throw Error("--weights: '" + w[i] + "' is not a number");
+    }
+    ds.params.weights = {v[0], v[1], v[2], v[3]};
+  }
+  ds.params.validate();
+  { GraspClassifier probe(ds.model_path, 15, 60, 1); }  // a bad model fails here, not in a worker
+  const std::string out = a.out == "out/render" ? "results/experiment" : a.out;
+  sim::SimRoundOptions so;
+  so.scenes_dir = scenes;
+  so.noise = a.noise;
+  so.completeness_height = a.completeness_height;
+  const int ran = bench::run_experiment(
+      stages, p, ds, [so] { return std::make_unique<sim::SimRoundSource>(so); }, out);
+  const auto summary = bench::summarise((fs::path(out) / "trials.jsonl").string(),
+                                        (fs::path(out) / "timings.jsonl").string());
+  const std::string md = bench::table2_markdown(summary);
+  write_file_atomic((fs::path(out) / "table2.md").string(), md);
+  write_file_atomic((fs::path(out) / "table2.csv").string(), bench::table2_csv(summary));
+  write_file_atomic((fs::path(out) / "failures.md").string(),
+                    bench::failure_breakdown_markdown(summary));
+  std::printf("%s\n%s", md.c_str(), bench::failure_breakdown_markdown(summary).c_str());
+  std::printf(
+      "\n%d stage(s) x %d round(s), protocol %s, seeds %llu..%llu; %d round(s) run now, the "
+      "rest from the log; %.0f s\nwrote %s/{trials.jsonl, timings.jsonl, table2.md, "
+      "table2.csv, failures.md}\n",
+      static_cast<int>(stages.size()), p.rounds, a.protocol.c_str(),
+      static_cast<unsigned long long>(p.first_seed),
+      static_cast<unsigned long long>(p.first_seed + p.rounds - 1), ran, ms_since(t0) / 1000,
+      out.c_str());
+  return 0;
+}
+
 int cmd_scenes() {
   for (const auto& e : fs::directory_iterator(fs::path(VGRASP_SOURCE_DIR) / "scenes"))
     if (e.path().extension() == ".yaml" && e.path().stem().string().rfind("rig", 0) != 0)
@@ -419,6 +567,7 @@ int main(int argc, char** argv) {
     if (a.cmd == "perceive") return cmd_perceive(a);
     if (a.cmd == "perception-report") return cmd_report(a);
     if (a.cmd == "training-data") return cmd_training_data(a);
+    if (a.cmd == "experiment") return cmd_experiment(a);
     if (a.cmd == "-h" || a.cmd == "--help" || a.cmd == "help") {
       std::cout << kUsage;
       return 0;

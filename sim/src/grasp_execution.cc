@@ -133,7 +133,30 @@ std::optional<std::vector<JointVector>> line_ik(const Kinematics& k, const Eigen
   return out;
 }
 
+// IK of the release pose: over the box, approach straight down, the yaw (of four) nearest `from`.
+std::optional<JointVector> drop_ik(const Kinematics& kin, const World& world,
+                                   const ExecutionParams& p, const JointVector& from) {
+  const DropBox& box = world.config().box;
+  std::optional<JointVector> q_drop;
+  for (int yaw = 0; yaw < 4; ++yaw) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    const double a = yaw * M_PI / 2;
+    T.linear().col(0) = Eigen::Vector3d(0, 0, -1);
+    T.linear().col(1) = Eigen::Vector3d(std::cos(a), std::sin(a), 0);
+    T.linear().col(2) = T.linear().col(0).cross(T.linear().col(1));
+    T.translation() = box.center + Eigen::Vector3d(0, 0, box.inner.z() + p.drop_height);
+    const auto q = kin.inverse(T, from);
+    if (q && (!q_drop || joint_distance(*q, from) < joint_distance(*q_drop, from))) q_drop = q;
+  }
+  return q_drop;
+}
+
 }  // namespace
+
+bool drop_pose_reachable(const World& world, const GripperGeometry& g, const ExecutionParams& p) {
+  const ArmKinematics kin(world, g);
+  return drop_ik(kin, world, p, arm_joints(world)).has_value();
+}
 
 ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_hand,
                               const GripperGeometry& g, uint64_t seed, const ExecutionParams& p) {
@@ -173,21 +196,7 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
   const auto lift_wps =
       line_ik(kin, T_grasp, Eigen::Vector3d(0, 0, p.lift), approach_wps->back(), 4);
   if (!lift_wps) return fail_plan("no IK along the lift");
-  // Over the box: approach straight down, the yaw (of four) nearest the lifted configuration.
-  const DropBox& box = world.config().box;
-  std::optional<JointVector> q_drop;
-  for (int yaw = 0; yaw < 4; ++yaw) {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    const double a = yaw * M_PI / 2;
-    T.linear().col(0) = Eigen::Vector3d(0, 0, -1);
-    T.linear().col(1) = Eigen::Vector3d(std::cos(a), std::sin(a), 0);
-    T.linear().col(2) = T.linear().col(0).cross(T.linear().col(1));
-    T.translation() = box.center + Eigen::Vector3d(0, 0, box.inner.z() + p.drop_height);
-    const auto q = kin.inverse(T, lift_wps->back());
-    if (q && (!q_drop ||
-              joint_distance(*q, lift_wps->back()) < joint_distance(*q_drop, lift_wps->back())))
-      q_drop = q;
-  }
+  const std::optional<JointVector> q_drop = drop_ik(kin, world, p, lift_wps->back());
   if (!q_drop) return fail_plan("no IK over the box");
   const JointVector lo = kin.lower(), hi = kin.upper();
   const auto to_pre = plan_joint_path(checker, q_park, *q_pre, lo, hi, seed, p.planner);

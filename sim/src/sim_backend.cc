@@ -2,6 +2,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include "vgrasp/sim/arm_kinematics.h"
+
 namespace vgrasp::sim {
 
 SimBackend::SimBackend(World& world, const EglContext& egl)
@@ -24,6 +26,25 @@ bench::Observation SimBackend::observe() {
   }
   ++frames_taken_;
   return obs;
+}
+
+const Kinematics& SimBackend::kinematics() const {
+  if (!kin_) kin_ = std::make_unique<ArmKinematics>(*world_, gripper_);
+  return *kin_;
+}
+
+JointVector SimBackend::joints() const { return arm_joints(*world_); }
+
+bench::AttemptResult SimBackend::execute(const SelectedGrasp& grasp) {
+  last_ = execute_grasp(*world_, grasp.candidate.T_world_hand, gripper_,
+                        world_->seed() * 1000 + attempts_++, exec_);
+  bench::AttemptResult r;
+  r.outcome = outcome_name(last_.outcome);
+  r.success = last_.outcome == ExecutionOutcome::Success;
+  r.planning_failure = last_.outcome == ExecutionOutcome::PlanningFailure;
+  r.detail = last_.detail;
+  r.execution_seconds = last_.sim_time;
+  return r;
 }
 
 }  // namespace vgrasp::sim

@@ -1,18 +1,31 @@
 // The Backend interface (DESIGN.md §1): the one door through which an experiment sees the world
-// and, later, acts on it. The simulated world (sim/) and the real robot (hardware/) both implement
-// it; the bench cannot tell them apart except by name().
+// and acts on it. The simulated world (sim/) and the real robot (hardware/) both implement it; the
+// bench cannot tell them apart except by name().
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "vgrasp/core/detector.h"
 #include "vgrasp/core/frame.h"
+#include "vgrasp/core/kinematics.h"
 
 namespace vgrasp::bench {
 
 struct Observation {
   std::vector<Frame> frames;  // one per active camera, in rig order
   double stamp = 0.0;         // seconds
+};
+
+// What became of one executed grasp.
+struct AttemptResult {
+  // "success", "planning failure", "collided on approach", "touched before closing",
+  // "closed on nothing", "dropped while carrying" (sim/grasp_execution.h), or a backend's own.
+  std::string outcome;
+  bool success = false;           // the object ended in the box
+  bool planning_failure = false;  // the arm did not move: neither an attempt nor a trial (§4.3)
+  std::string detail;
+  double execution_seconds = 0;  // of robot time (simulated or real)
 };
 
 class Backend {
@@ -23,6 +36,11 @@ class Backend {
   virtual std::vector<std::string> cameras() const = 0;
   // Takes one depth frame from every active camera. Throws vgrasp::Error if a camera fails.
   virtual Observation observe() = 0;
+  // The arm's kinematics and its current joint angles.
+  virtual const Kinematics& kinematics() const = 0;
+  virtual JointVector joints() const = 0;
+  // Pre-grasp, approach, close, lift, carry to the box, open, back to the observing pose.
+  virtual AttemptResult execute(const SelectedGrasp& grasp) = 0;
 };
 
 }  // namespace vgrasp::bench

@@ -64,11 +64,10 @@ struct CandidateStats {
 // free, to orient normals outwards; `views` are camera positions, used when the map cannot tell.
 // Deterministic for a given rng state, whatever `threads`. `normals_out` receives the outward unit
 // normal of every cloud point (zero where too few neighbours), for the grasp images.
-std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const OccupancyMap& map,
-                                                const std::vector<Eigen::Vector3d>& views,
-                                                const GripperGeometry& g, const CandidateParams& p,
-                                                Rng& rng, CandidateStats* stats = nullptr,
-                                                std::vector<Eigen::Vector3f>* normals_out = nullptr);
+std::vector<GraspCandidate> generate_candidates(
+    const Cloud& cloud, const OccupancyMap& map, const std::vector<Eigen::Vector3d>& views,
+    const GripperGeometry& g, const CandidateParams& p, Rng& rng, CandidateStats* stats = nullptr,
+    std::vector<Eigen::Vector3f>* normals_out = nullptr);
 
 // The hand-geometry test used by the search, exposed for tests: given points in the hand frame,
 // does a hand at `T_world_hand` collide (fingers or palm), and how many points lie between the

@@ -25,6 +25,9 @@ class Kinematics {
   // to `current` among those found from several starts; nullopt when the pose is unreachable.
   virtual std::optional<JointVector> inverse(const Eigen::Isometry3d& T_world_hand,
                                              const JointVector& current) const = 0;
+  // Joint limits (rad); +-infinity for continuous joints.
+  virtual JointVector lower() const = 0;
+  virtual JointVector upper() const = 0;
 };
 
 // The two-finger hand is symmetric under a half turn about its approach axis, so a grasp can be

@@ -30,8 +30,8 @@ class ArmKinematics final : public Kinematics {
   Jacobian jacobian(const JointVector& q) const override;
   std::optional<JointVector> inverse(const Eigen::Isometry3d& T_world_hand,
                                      const JointVector& current) const override;
-  JointVector lower() const;  // joint limits (rad); +-inf-free: continuous joints get +-2 pi
-  JointVector upper() const;
+  JointVector lower() const override;
+  JointVector upper() const override;
 
  private:
   struct Impl;

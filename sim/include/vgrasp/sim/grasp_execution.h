@@ -57,6 +57,10 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
                               const GripperGeometry& g, uint64_t seed,
                               const ExecutionParams& p = {});
 
+// Whether the arm, from its current configuration, has an IK solution for the release pose over
+// the drop box (checked before an experiment starts).
+bool drop_pose_reachable(const World& world, const GripperGeometry& g, const ExecutionParams& p);
+
 // True when the object rests inside the drop box's inner volume.
 bool object_in_box(const World& world, const PlacedObject& o);
 

@@ -1,12 +1,15 @@
-// The simulated Backend: observes a World through its virtual D435s (EGL depth + the noise model).
-// Grasp execution joins it with the arm issue.
+// The simulated Backend: observes a World through its virtual D435s (EGL depth + the noise model)
+// and executes grasps with the simulated Mico2 + KG-2 (grasp_execution.h).
 #pragma once
 
 #include <memory>
 
+#include "vgrasp/core/gripper.h"
+
 #include "vgrasp/bench/backend.h"
 #include "vgrasp/sim/depth_camera.h"
 #include "vgrasp/sim/egl_context.h"
+#include "vgrasp/sim/grasp_execution.h"
 #include "vgrasp/sim/world.h"
 
 namespace vgrasp::sim {
@@ -18,6 +21,13 @@ class SimBackend : public bench::Backend {
   std::string name() const override { return "sim"; }
   std::vector<std::string> cameras() const override;
   bench::Observation observe() override;
+  // Needs a world with the arm (not a free-hand world); built on first use.
+  const Kinematics& kinematics() const override;
+  JointVector joints() const override;
+  bench::AttemptResult execute(const SelectedGrasp& grasp) override;
+  // The last execution in full (target, held object, slip, ...), for the trial log.
+  const ExecutionResult& last_execution() const { return last_; }
+  void set_execution(const ExecutionParams& p) { exec_ = p; }
 
   void set_noise(const NoiseParams& p) { noise_ = p; }
   World& world() { return *world_; }
@@ -28,6 +38,11 @@ class SimBackend : public bench::Backend {
   DepthRenderer renderer_;
   NoiseParams noise_;
   uint64_t frames_taken_ = 0;  // a new noise draw per observation, reproducible from the seed
+  uint64_t attempts_ = 0;      // a new planner seed per execution
+  mutable std::unique_ptr<Kinematics> kin_;
+  GripperGeometry gripper_;
+  ExecutionParams exec_;
+  ExecutionResult last_;
 };
 
 }  // namespace vgrasp::sim

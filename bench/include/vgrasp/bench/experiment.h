@@ -1,0 +1,112 @@
+// The clearing experiments of the paper (§4.2-4.3; DESIGN.md §5), run on any Backend: stages of
+// background x cameras x detector, rounds of trials, attempts and successes counted as the paper
+// counts them, a trial log from which every reported number is recomputed, and resumption of a
+// killed experiment from that log.
+//
+// Counting (paper §4.2-4.3):
+//  - a trial: observe, detect; if a grasp comes out it is executed — an attempt — and a success if
+//    the object ends in the box; if none comes out the robot does not move, the trial counts but
+//    is not an attempt, and the next trial perceives again (step VIII);
+//  - a planning failure (no IK / no path) is neither a trial nor an attempt: the same trial detects
+//    again (at most max_planning_failures times, then the trial ends as "no grasp").
+// Protocols: paper — 10 trials per round (the round also ends when the field is clear); thesis
+// (seed 001 §4) — until clear, 3 failed attempts in a row or 3 detections in a row without a grasp;
+// VGN — until clear or 2 failed attempts in a row. `trials` caps the thesis and VGN rounds.
+//
+// Files: OUT/rounds/<stage>_r<k>.jsonl (one per finished round, written atomically: the resume
+// points), merged into OUT/trials.jsonl (deterministic: same seeds and config -> the same bytes)
+// and OUT/timings.jsonl (wall times, which vary from run to run, so they live apart).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vgrasp/bench/backend.h"
+#include "vgrasp/core/detector.h"
+
+namespace vgrasp::bench {
+
+enum class Protocol { Paper, Thesis, Vgn };
+Protocol protocol_from_name(const std::string& name);  // "paper", "thesis", "vgn"; throws
+const char* protocol_name(Protocol p);
+
+struct StageSpec {
+  std::string background;  // scene name: steps, pillars, tabletop
+  int cameras = 1;
+  DetectorKind detector = DetectorKind::VCloud;
+  std::string id() const;  // "steps-1cam-vcloud"
+};
+
+struct ExperimentParams {
+  Protocol protocol = Protocol::Paper;
+  int rounds = 10;             // paper §4.2: ten rounds per stage
+  int trials = 10;             // paper §4.2: ten trials per round (a cap for thesis / VGN)
+  uint64_t first_seed = 1000;  // round k uses seed first_seed + k, the same for every stage
+  int max_planning_failures = 3;
+  int jobs = 1;          // worker processes over rounds; the log does not depend on it
+  bool progress = true;  // a progress line on stderr
+  void validate() const;
+};
+
+// One round's world, as a backend provides it.
+class Round {
+ public:
+  virtual ~Round() = default;
+  virtual Backend& backend() = 0;
+  virtual int objects_placed() const = 0;
+  virtual int objects_in_field() const = 0;  // placed and not yet removed
+  // Paper eq. 3 for the observation (the backend knows its empty field).
+  virtual double completeness(const Observation& obs) = 0;
+};
+
+// Makes the rounds of one process (an EGL context, a loaded pool, ...). Called once per worker
+// after it starts, so nothing it owns is shared between processes.
+class RoundSource {
+ public:
+  virtual ~RoundSource() = default;
+  virtual std::unique_ptr<Round> make(const StageSpec& stage, uint64_t seed) = 0;
+};
+using RoundSourceFactory = std::function<std::unique_ptr<RoundSource>()>;
+
+struct DetectorSetup {
+  DetectorParams params;
+  std::string model_path;  // ONNX classifier (classifier.h)
+};
+
+// The JSON lines of one round: deterministic records, and the wall times.
+struct RoundLog {
+  std::vector<std::string> trials, timings;
+};
+RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r, const Detector& det,
+                   const ExperimentParams& p);
+
+// Runs every (stage, round) not already in OUT/rounds, then writes OUT/trials.jsonl and
+// OUT/timings.jsonl. Returns the number of rounds run now (0: everything was in the log).
+int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,
+                   const DetectorSetup& detector, const RoundSourceFactory& source,
+                   const std::string& out_dir);
+
+// Table 2, recomputed from the log alone.
+struct StageSummary {
+  StageSpec stage;
+  int rounds = 0, trials = 0, attempts = 0, removed = 0, planning_failures = 0, placed = 0;
+  int detections = 0, no_grasp = 0;
+  double completeness = 0;                 // mean over rounds
+  double seconds_detection = 0;            // mean calculation time per detection (from timings)
+  double seconds_execution = 0;            // mean robot time per attempt
+  long candidates = 0, after_filters = 0;  // summed over detections
+  std::vector<std::pair<std::string, int>> outcomes;  // attempt outcomes and their counts
+  double success_rate() const { return attempts ? double(removed) / attempts : 0; }
+  double removed_share() const { return placed ? double(removed) / placed : 0; }
+  double classifier_share() const { return candidates ? double(after_filters) / candidates : 0; }
+};
+// Reads trials.jsonl (and timings.jsonl if present); throws naming the file and line if malformed.
+std::vector<StageSummary> summarise(const std::string& trials_jsonl,
+                                    const std::string& timings_jsonl);
+std::string table2_markdown(const std::vector<StageSummary>& s);
+std::string table2_csv(const std::vector<StageSummary>& s);
+std::string failure_breakdown_markdown(const std::vector<StageSummary>& s);
+
+}  // namespace vgrasp::bench

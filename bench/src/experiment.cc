@@ -1,0 +1,436 @@
+#include "vgrasp/bench/experiment.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "vgrasp/core/atomic_file.h"
+#include "vgrasp/core/error.h"
+#include "vgrasp/core/random.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace vgrasp::bench {
+
+Protocol protocol_from_name(const std::string& n) {
+  if (n == "paper") return Protocol::Paper;
+  if (n == "thesis") return Protocol::Thesis;
+  if (n == "vgn") return Protocol::Vgn;
+  throw Error("protocol: unknown name '" + n + "' (expected paper, thesis or vgn)");
+}
+
+const char* protocol_name(Protocol p) {
+  switch (p) {
+    case Protocol::Paper:
+      return "paper";
+    case Protocol::Thesis:
+      return "thesis";
+    case Protocol::Vgn:
+      return "vgn";
+  }
+  return "?";
+}
+
+std::string StageSpec::id() const {
+  return background + "-" + std::to_string(cameras) + "cam-" + detector_name(detector);
+}
+
+void ExperimentParams::validate() const {
+  if (rounds <= 0 || rounds > 10000) throw Error("experiment: rounds must be in 1..10000");
+  if (trials <= 0 || trials > 1000) throw Error("experiment: trials must be in 1..1000");
+  if (max_planning_failures <= 0) throw Error("experiment: max_planning_failures must be >= 1");
+  if (jobs <= 0 || jobs > 64) throw Error("experiment: jobs must be in 1..64");
+}
+
+namespace {
+
+using clk = std::chrono::steady_clock;
+
+json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json stage_json(const StageSpec& s) {
+  return {{"background", s.background},
+          {"cameras", s.cameras},
+          {"detector", detector_name(s.detector)}};
+}
+
+}  // namespace
+
+RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r, const Detector& det,
+                   const ExperimentParams& p) {
+  RoundLog log;
+  Backend& be = r.backend();
+  const json sj = stage_json(stage);
+  // The round's first observation gives eq. 3's completeness (the paper reports it per round).
+  Observation obs = be.observe();
+  const double P = r.completeness(obs);
+  log.trials.push_back(json{
+      {"event", "round"},
+      {"stage", sj},
+      {"round", round},
+      {"seed", seed},
+      {"protocol", protocol_name(p.protocol)},
+      {"objects_placed", r.objects_placed()},
+      {"completeness", P}}.dump());
+  int failed_in_row = 0, empty_in_row = 0;
+  bool first = true;
+  for (int trial = 0; trial < p.trials; ++trial) {
+    if (r.objects_in_field() == 0) break;  // cleared
+    if (p.protocol == Protocol::Thesis && (failed_in_row >= 3 || empty_in_row >= 3)) break;
+    if (p.protocol == Protocol::Vgn && failed_in_row >= 2) break;
+    for (int detection = 0;; ++detection) {
+      if (!first) obs = be.observe();  // step VIII: perceive again (new noise, new candidates)
+      first = false;
+      Rng rng(seed, 1000 + 16 * static_cast<uint64_t>(trial) + static_cast<uint64_t>(detection));
+      const auto t0 = clk::now();
+      const Detection d = det.detect(obs.frames, be.kinematics(), be.joints(), rng);
+      const double t_detect = std::chrono::duration<double>(clk::now() - t0).count();
+      json rec{{"event", ""},
+               {"stage", sj},
+               {"round", round},
+               {"trial", trial},
+               {"detection", detection},
+               {"candidates", d.stages.candidates},
+               {"after_filters", d.stages.after_filters},
+               {"classified_good", d.stages.classified_good},
+               {"reachable", d.stages.reachable},
+               {"lost_at", d.stages.lost_at}};
+      json tim{{"stage", sj},
+               {"round", round},
+               {"trial", trial},
+               {"detection", detection},
+               {"seconds_detection", t_detect},
+               {"seconds_perception", d.stages.seconds_perception},
+               {"seconds_images", d.stages.seconds_images},
+               {"seconds_classifier", d.stages.seconds_classifier},
+               {"seconds_selection", d.stages.seconds_selection}};
+      bool trial_over = true;
+      if (!d.best) {
+        rec["event"] = "no grasp";
+        ++empty_in_row;
+      } else {
+        const SelectedGrasp& g = *d.best;
+        rec["grasp"] = {{"position", vec(g.candidate.T_world_hand.translation())},
+                        {"approach", vec(g.candidate.T_world_hand.linear().col(0))},
+                        {"closing", vec(g.candidate.T_world_hand.linear().col(1))},
+                        {"width", g.candidate.width},
+                        {"value", g.value},
+                        {"visibility", g.candidate.visibility},
+                        {"score", g.candidate.score},
+                        {"q", std::vector<double>(g.q.data(), g.q.data() + 6)}};
+        const auto te = clk::now();
+        const AttemptResult a = be.execute(g);
+        tim["seconds_execution_wall"] = std::chrono::duration<double>(clk::now() - te).count();
+        rec["outcome"] = a.outcome;
+        rec["detail"] = a.detail;
+        rec["robot_seconds"] = a.execution_seconds;
+        if (a.planning_failure) {
+          rec["event"] = "planning failure";
+          trial_over = detection + 1 >= p.max_planning_failures;
+          if (trial_over) ++empty_in_row;
+        } else {
+          rec["event"] = "attempt";
+          rec["success"] = a.success;
+          empty_in_row = 0;
+          failed_in_row = a.success ? 0 : failed_in_row + 1;
+        }
+      }
+      rec["objects_in_field"] = r.objects_in_field();
+      rec["trial_over"] = trial_over;
+      log.trials.push_back(rec.dump());
+      log.timings.push_back(tim.dump());
+      if (trial_over) break;
+    }
+  }
+  return log;
+}
+
+namespace {
+
+std::string round_file(const std::string& out, const StageSpec& s, int k) {
+  return (fs::path(out) / "rounds" / (s.id() + "_r" + std::to_string(k) + ".jsonl")).string();
+}
+
+// Runs the listed tasks in this process, each round written atomically as soon as it is done.
+void run_tasks(const std::vector<std::pair<StageSpec, int>>& tasks, const ExperimentParams& p,
+               const DetectorSetup& ds, const RoundSourceFactory& factory, const std::string& out,
+               const std::function<void()>& done) {
+  if (tasks.empty()) return;
+  const auto source = factory();
+  const GraspClassifier clf(ds.model_path, 15, 60, 2);
+  for (const auto& [stage, k] : tasks) {
+    const Detector det(stage.detector, ds.params, clf);
+    const uint64_t seed = p.first_seed + static_cast<uint64_t>(k);
+    const auto round = source->make(stage, seed);
+    const RoundLog log = run_round(stage, k, seed, *round, det, p);
+    std::string text;
+    for (const auto& l : log.trials) text += l + "\n";
+    text += "#timings\n";
+    for (const auto& l : log.timings) text += l + "\n";
+    write_file_atomic(round_file(out, stage, k), text);
+    done();
+  }
+}
+
+}  // namespace
+
+int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,
+                   const DetectorSetup& ds, const RoundSourceFactory& factory,
+                   const std::string& out) {
+  p.validate();
+  if (stages.empty()) throw Error("experiment: no stages");
+  ds.params.validate();
+  if (!fs::exists(ds.model_path))
+    throw input_error(ds.model_path, "", "classifier model not found");
+  fs::create_directories(fs::path(out) / "rounds");
+  // Resume: a round whose file exists is done (files are only ever renamed into place complete).
+  std::vector<std::pair<StageSpec, int>> todo;
+  for (const auto& s : stages)
+    for (int k = 0; k < p.rounds; ++k)
+      if (!fs::exists(round_file(out, s, k))) todo.emplace_back(s, k);
+  const int total = static_cast<int>(stages.size()) * p.rounds;
+  int finished = total - static_cast<int>(todo.size());
+  const bool tty = p.progress && isatty(2);
+  auto report = [&] {
+    ++finished;
+    if (tty)
+      std::fprintf(stderr, "\rexperiment: round %d/%d", finished, total);
+    else if (p.progress)
+      std::fprintf(stderr, "experiment: round %d/%d\n", finished, total);
+  };
+  const int jobs = std::min<int>(p.jobs, static_cast<int>(todo.size()));
+  if (jobs <= 1) {
+    run_tasks(todo, p, ds, factory, out, report);
+  } else {
+    int fds[2];
+    if (pipe(fds) != 0) throw Error("experiment: pipe() failed");
+    std::vector<pid_t> pids;
+    for (int j = 0; j < jobs; ++j) {
+      std::vector<std::pair<StageSpec, int>> mine;
+      for (size_t i = static_cast<size_t>(j); i < todo.size(); i += static_cast<size_t>(jobs))
+        mine.push_back(todo[i]);
+      const pid_t pid = fork();
+      if (pid < 0) throw Error("experiment: fork() failed");
+      if (pid == 0) {
+        close(fds[0]);
+        int rc = 0;
+        try {
+          run_tasks(mine, p, ds, factory, out, [&] {
+            const char c = 1;
+            (void)!write(fds[1], &c, 1);
+          });
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "experiment worker %d: %s\n", j, e.what());
+          rc = 1;
+        }
+        close(fds[1]);
+        _exit(rc);
+      }
+      pids.push_back(pid);
+    }
+    close(fds[1]);
+    char c;
+    while (read(fds[0], &c, 1) == 1) report();
+    close(fds[0]);
+    bool ok = true;
+    for (pid_t pid : pids) {
+      int status = 0;
+      ok = waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0 && ok;
+    }
+    if (!ok)
+      throw Error(
+          "experiment: a worker failed (see its message above); finished rounds are kept "
+          "in " +
+          out + "/rounds, run again to resume");
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  // Merge in stage and round order.
+  std::string trials, timings;
+  for (const auto& s : stages)
+    for (int k = 0; k < p.rounds; ++k) {
+      const std::string f = round_file(out, s, k);
+      std::ifstream in(f);
+      if (!in) throw input_error(f, "", "cannot read the round log");
+      std::string line;
+      bool in_timings = false;
+      while (std::getline(in, line)) {
+        if (line == "#timings") {
+          in_timings = true;
+          continue;
+        }
+        (in_timings ? timings : trials) += line + "\n";
+      }
+    }
+  write_file_atomic((fs::path(out) / "trials.jsonl").string(), trials);
+  write_file_atomic((fs::path(out) / "timings.jsonl").string(), timings);
+  return static_cast<int>(todo.size());
+}
+
+std::vector<StageSummary> summarise(const std::string& trials_path,
+                                    const std::string& timings_path) {
+  std::vector<StageSummary> out;
+  std::map<std::string, size_t> index;
+  std::map<std::string, int> rounds_seen;
+  auto stage_of = [&](const json& j, const std::string& file, int line) -> StageSummary& {
+    try {
+      StageSpec s;
+      s.background = j.at("background").get<std::string>();
+      s.cameras = j.at("cameras").get<int>();
+      s.detector = detector_from_name(j.at("detector").get<std::string>());
+      const std::string id = s.id();
+      auto it = index.find(id);
+      if (it == index.end()) {
+        it = index.emplace(id, out.size()).first;
+        out.emplace_back();
+        out.back().stage = s;
+      }
+      return out[it->second];
+    } catch (const std::exception& e) {
+      throw input_error(file, "stage", "line " + std::to_string(line) + ": " + e.what());
+    }
+  };
+  std::map<std::string, std::map<std::string, int>> outcomes;
+  std::map<std::string, double> robot_seconds;
+  {
+    std::ifstream in(trials_path);
+    if (!in) throw input_error(trials_path, "", "cannot read the trial log");
+    std::string text;
+    int ln = 0;
+    while (std::getline(in, text)) {
+      ++ln;
+      if (text.empty()) continue;
+      json j;
+      try {
+        j = json::parse(text);
+        StageSummary& s = stage_of(j.at("stage"), trials_path, ln);
+        const std::string ev = j.at("event").get<std::string>();
+        if (ev == "round") {
+          ++s.rounds;
+          s.placed += j.at("objects_placed").get<int>();
+          s.completeness += j.at("completeness").get<double>();
+          continue;
+        }
+        ++s.detections;
+        s.candidates += j.at("candidates").get<int>();
+        s.after_filters += j.at("after_filters").get<int>();
+        if (ev == "attempt") {
+          ++s.trials;
+          ++s.attempts;
+          s.removed += j.at("success").get<bool>();
+          ++outcomes[s.stage.id()][j.at("outcome").get<std::string>()];
+          robot_seconds[s.stage.id()] += j.at("robot_seconds").get<double>();
+        } else if (ev == "planning failure") {
+          ++s.planning_failures;
+          if (j.at("trial_over").get<bool>()) {
+            ++s.trials;
+            ++s.no_grasp;
+          }
+        } else if (ev == "no grasp") {
+          ++s.trials;
+          ++s.no_grasp;
+        } else {
+          throw Error("unknown event '" + ev + "'");
+        }
+      } catch (const vgrasp::Error&) {
+        throw;
+      } catch (const std::exception& e) {
+        throw input_error(trials_path, "", "line " + std::to_string(ln) + ": " + e.what());
+      }
+    }
+  }
+  std::map<std::string, std::pair<double, int>> det_time;
+  if (!timings_path.empty() && fs::exists(timings_path)) {
+    std::ifstream in(timings_path);
+    std::string text;
+    int ln = 0;
+    while (std::getline(in, text)) {
+      ++ln;
+      if (text.empty()) continue;
+      try {
+        const json j = json::parse(text);
+        auto& [sum, n] = det_time[stage_of(j.at("stage"), timings_path, ln).stage.id()];
+        sum += j.at("seconds_detection").get<double>();
+        ++n;
+      } catch (const vgrasp::Error&) {
+        throw;
+      } catch (const std::exception& e) {
+        throw input_error(timings_path, "", "line " + std::to_string(ln) + ": " + e.what());
+      }
+    }
+  }
+  for (auto& s : out) {
+    const std::string id = s.stage.id();
+    if (s.rounds) s.completeness /= s.rounds;
+    if (det_time.count(id) && det_time[id].second)
+      s.seconds_detection = det_time[id].first / det_time[id].second;
+    if (s.attempts) s.seconds_execution = robot_seconds[id] / s.attempts;
+    for (const auto& [k, v] : outcomes[id]) s.outcomes.emplace_back(k, v);
+  }
+  return out;
+}
+
+namespace {
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+}  // namespace
+
+std::string table2_markdown(const std::vector<StageSummary>& v) {
+  std::ostringstream o;
+  o << "| background | cameras | method | rounds | avg completeness | trials | attempts | removed "
+       "| "
+       "success rate | objects removed | avg calculation time (s) | reach classifier | planning "
+       "failures |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : v)
+    o << "| " << s.stage.background << " | " << s.stage.cameras << " | "
+      << detector_name(s.stage.detector) << " | " << s.rounds << " | "
+      << fmt("%.1f %%", 100 * s.completeness) << " | " << s.trials << " | " << s.attempts << " | "
+      << s.removed << " | " << fmt("%.1f %%", 100 * s.success_rate()) << " | "
+      << fmt("%.1f %%", 100 * s.removed_share()) << " | " << fmt("%.3f", s.seconds_detection)
+      << " | " << fmt("%.1f %%", 100 * s.classifier_share()) << " | " << s.planning_failures
+      << " |\n";
+  return o.str();
+}
+
+std::string table2_csv(const std::vector<StageSummary>& v) {
+  std::ostringstream o;
+  o << "background,cameras,method,rounds,avg_completeness,trials,attempts,removed,success_rate,"
+       "objects_removed,avg_calculation_time_s,reach_classifier,planning_failures,placed,"
+       "detections\n";
+  for (const auto& s : v)
+    o << s.stage.background << "," << s.stage.cameras << "," << detector_name(s.stage.detector)
+      << "," << s.rounds << "," << fmt("%.4f", s.completeness) << "," << s.trials << ","
+      << s.attempts << "," << s.removed << "," << fmt("%.4f", s.success_rate()) << ","
+      << fmt("%.4f", s.removed_share()) << "," << fmt("%.4f", s.seconds_detection) << ","
+      << fmt("%.4f", s.classifier_share()) << "," << s.planning_failures << "," << s.placed << ","
+      << s.detections << "\n";
+  return o.str();
+}
+
+std::string failure_breakdown_markdown(const std::vector<StageSummary>& v) {
+  std::ostringstream o;
+  o << "| stage | attempts | outcome counts |\n|---|---|---|\n";
+  for (const auto& s : v) {
+    o << "| " << s.stage.id() << " | " << s.attempts << " | ";
+    bool first = true;
+    for (const auto& [k, n] : s.outcomes) {
+      o << (first ? "" : ", ") << k << " " << n;
+      first = false;
+    }
+    o << " |\n";
+  }
+  return o.str();
+}
+
+}  // namespace vgrasp::bench

@@ -1,0 +1,77 @@
+// The three grasp detectors an experiment compares, chosen by name (issue 5):
+//   vcloud         the paper's method, steps I-VII (v-cloud filters, classifier, cost function);
+//   gpd            the reference method [11]: the same candidates and classifier without the
+//                  v-cloud filters, the best classifier score among reachable candidates;
+//   gpd-heuristic  the thesis's selection (seed 001 §3.1.6): reachable good grasps ranked by the
+//                  product of four heuristic terms.
+// Each reports per-stage timings and candidate counts, and where the last candidate was lost.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vgrasp/core/classifier.h"
+#include "vgrasp/core/cost_function.h"
+#include "vgrasp/core/kinematics.h"
+#include "vgrasp/core/perception.h"
+
+namespace vgrasp {
+
+enum class DetectorKind { VCloud, Gpd, GpdHeuristic };
+DetectorKind detector_from_name(const std::string& name);  // throws, listing the names
+const char* detector_name(DetectorKind k);
+
+struct DetectorParams {
+  PerceptionParams perception;  // apply_visibility_filters is set from the kind
+  CostWeights weights;          // paper §3.3
+  HeuristicParams heuristic;
+  double pregrasp = 0.06;         // m: a candidate is reachable only with its pre-grasp pose
+  double min_tip_height = 0.003;  // m above the table: lower fingertips are infeasible (§3.1.6)
+  double joint_limit_margin = 0.087;  // rad (5°) from a limit: infeasible (§3.1.6)
+  int batch = 32;                     // classifier chunk (classifier.h)
+  void validate() const;
+};
+
+struct SelectedGrasp {
+  GraspCandidate candidate;  // T_world_hand is the orientation the IK solved (either half turn)
+  JointVector q;             // arm configuration at the grasp
+  double value = 0;          // E, the classifier score or the heuristic value
+  CostTerms terms;           // raw values (vcloud)
+};
+
+// Counts after each stage; timings in seconds.
+struct DetectionStages {
+  int candidates = 0;       // step IV
+  int after_filters = 0;    // step V (= candidates for the gpd detectors)
+  int classified_good = 0;  // step VI: score > 0
+  int reachable = 0;        // IK for grasp and pre-grasp, within limits, above the table
+  double seconds_perception = 0, seconds_images = 0, seconds_classifier = 0, seconds_selection = 0,
+         seconds_total = 0;
+  double completeness = 0;  // filled by the caller when it computes eq. 3
+  // "" when a grasp came out, else the stage at which the last candidate was lost:
+  // "candidates", "visibility filters", "classifier", "reachability".
+  std::string lost_at;
+};
+
+struct Detection {
+  std::optional<SelectedGrasp> best;
+  DetectionStages stages;
+  PerceptionReport perception;
+};
+
+class Detector {
+ public:
+  Detector(DetectorKind kind, const DetectorParams& p, const GraspClassifier& classifier);
+  DetectorKind kind() const { return kind_; }
+  // One detection from the frames of one observation; `current` is the arm's configuration.
+  Detection detect(const std::vector<Frame>& frames, const Kinematics& kin,
+                   const JointVector& current, Rng& rng) const;
+
+ private:
+  DetectorKind kind_;
+  DetectorParams p_;
+  const GraspClassifier& clf_;
+};
+
+}  // namespace vgrasp
