@@ -523,14 +523,14 @@ int cmd_experiment(Args a) {
     ds.params.weights = {v[0], v[1], v[2], v[3]};
   }
   ds.params.validate();
-  { GraspClassifier probe(ds.model_path, 15, 60, 1); }  // a bad model fails here, not in a worker
   const std::string out = a.out == "out/render" ? "results/experiment" : a.out;
   sim::SimRoundOptions so;
   so.scenes_dir = scenes;
   so.noise = a.noise;
   so.completeness_height = a.completeness_height;
   const int ran = bench::run_experiment(
-      stages, p, ds, [so] { return std::make_unique<sim::SimRoundSource>(so); }, out);
+      stages, p, bench::classifier_detectors(ds),
+      [so] { return std::make_unique<sim::SimRoundSource>(so); }, out);
   const auto summary = bench::summarise((fs::path(out) / "trials.jsonl").string(),
                                         (fs::path(out) / "timings.jsonl").string());
   const std::string md = bench::table2_markdown(summary);

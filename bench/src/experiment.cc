@@ -65,8 +65,8 @@ json stage_json(const StageSpec& s) {
 
 }  // namespace
 
-RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r, const Detector& det,
-                   const ExperimentParams& p) {
+RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
+                   const GraspDetector& det, const ExperimentParams& p) {
   RoundLog log;
   Backend& be = r.backend();
   const json sj = stage_json(stage);
@@ -162,13 +162,13 @@ std::string round_file(const std::string& out, const StageSpec& s, int k) {
 
 // Runs the listed tasks in this process, each round written atomically as soon as it is done.
 void run_tasks(const std::vector<std::pair<StageSpec, int>>& tasks, const ExperimentParams& p,
-               const DetectorSetup& ds, const RoundSourceFactory& factory, const std::string& out,
-               const std::function<void()>& done) {
+               const DetectorSourceFactory& dets, const RoundSourceFactory& factory,
+               const std::string& out, const std::function<void()>& done) {
   if (tasks.empty()) return;
   const auto source = factory();
-  const GraspClassifier clf(ds.model_path, 15, 60, 2);
+  const auto detectors = dets();
   for (const auto& [stage, k] : tasks) {
-    const Detector det(stage.detector, ds.params, clf);
+    const GraspDetector& det = detectors->detector(stage);
     const uint64_t seed = p.first_seed + static_cast<uint64_t>(k);
     const auto round = source->make(stage, seed);
     const RoundLog log = run_round(stage, k, seed, *round, det, p);
@@ -181,16 +181,43 @@ void run_tasks(const std::vector<std::pair<StageSpec, int>>& tasks, const Experi
   }
 }
 
+class ClassifierDetectors final : public DetectorSource {
+ public:
+  explicit ClassifierDetectors(const DetectorSetup& s)
+      : clf_(s.model_path, 15, 60, 2),
+        vcloud_(DetectorKind::VCloud, s.params, clf_),
+        gpd_(DetectorKind::Gpd, s.params, clf_),
+        heuristic_(DetectorKind::GpdHeuristic, s.params, clf_) {}
+  const GraspDetector& detector(const StageSpec& st) override {
+    switch (st.detector) {
+      case DetectorKind::VCloud:
+        return vcloud_;
+      case DetectorKind::Gpd:
+        return gpd_;
+      case DetectorKind::GpdHeuristic:
+        return heuristic_;
+    }
+    return vcloud_;
+  }
+
+ private:
+  GraspClassifier clf_;
+  Detector vcloud_, gpd_, heuristic_;
+};
+
 }  // namespace
 
+DetectorSourceFactory classifier_detectors(const DetectorSetup& setup) {
+  setup.params.validate();
+  GraspClassifier probe(setup.model_path, 15, 60, 1);  // a bad model fails here, not in a worker
+  return [setup] { return std::make_unique<ClassifierDetectors>(setup); };
+}
+
 int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,
-                   const DetectorSetup& ds, const RoundSourceFactory& factory,
+                   const DetectorSourceFactory& ds, const RoundSourceFactory& factory,
                    const std::string& out) {
   p.validate();
   if (stages.empty()) throw Error("experiment: no stages");
-  ds.params.validate();
-  if (!fs::exists(ds.model_path))
-    throw input_error(ds.model_path, "", "classifier model not found");
   fs::create_directories(fs::path(out) / "rounds");
   // Resume: a round whose file exists is done (files are only ever renamed into place complete).
   std::vector<std::pair<StageSpec, int>> todo;

@@ -70,22 +70,32 @@ class RoundSource {
 };
 using RoundSourceFactory = std::function<std::unique_ptr<RoundSource>()>;
 
+// The detectors of one process: made once per worker after it starts (a loaded classifier).
+class DetectorSource {
+ public:
+  virtual ~DetectorSource() = default;
+  virtual const GraspDetector& detector(const StageSpec& stage) = 0;
+};
+using DetectorSourceFactory = std::function<std::unique_ptr<DetectorSource>()>;
+
+// The real detectors (detector.h) sharing one ONNX classifier.
 struct DetectorSetup {
   DetectorParams params;
   std::string model_path;  // ONNX classifier (classifier.h)
 };
+DetectorSourceFactory classifier_detectors(const DetectorSetup& setup);
 
 // The JSON lines of one round: deterministic records, and the wall times.
 struct RoundLog {
   std::vector<std::string> trials, timings;
 };
-RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r, const Detector& det,
-                   const ExperimentParams& p);
+RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
+                   const GraspDetector& det, const ExperimentParams& p);
 
 // Runs every (stage, round) not already in OUT/rounds, then writes OUT/trials.jsonl and
 // OUT/timings.jsonl. Returns the number of rounds run now (0: everything was in the log).
 int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,
-                   const DetectorSetup& detector, const RoundSourceFactory& source,
+                   const DetectorSourceFactory& detectors, const RoundSourceFactory& source,
                    const std::string& out_dir);
 
 // Table 2, recomputed from the log alone.

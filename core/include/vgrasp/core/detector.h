@@ -35,9 +35,9 @@ struct DetectorParams {
 
 struct SelectedGrasp {
   GraspCandidate candidate;  // T_world_hand is the orientation the IK solved (either half turn)
-  JointVector q;             // arm configuration at the grasp
-  double value = 0;          // E, the classifier score or the heuristic value
-  CostTerms terms;           // raw values (vcloud)
+  JointVector q = JointVector::Zero();  // arm configuration at the grasp
+  double value = 0;                     // E, the classifier score or the heuristic value
+  CostTerms terms;                      // raw values (vcloud)
 };
 
 // Counts after each stage; timings in seconds.
@@ -60,13 +60,21 @@ struct Detection {
   PerceptionReport perception;
 };
 
-class Detector {
+// What an experiment needs of a detector (tests script one; Detector is the real one).
+class GraspDetector {
+ public:
+  virtual ~GraspDetector() = default;
+  // One detection from the frames of one observation; `current` is the arm's configuration.
+  virtual Detection detect(const std::vector<Frame>& frames, const Kinematics& kin,
+                           const JointVector& current, Rng& rng) const = 0;
+};
+
+class Detector final : public GraspDetector {
  public:
   Detector(DetectorKind kind, const DetectorParams& p, const GraspClassifier& classifier);
   DetectorKind kind() const { return kind_; }
-  // One detection from the frames of one observation; `current` is the arm's configuration.
   Detection detect(const std::vector<Frame>& frames, const Kinematics& kin,
-                   const JointVector& current, Rng& rng) const;
+                   const JointVector& current, Rng& rng) const override;
 
  private:
   DetectorKind kind_;

@@ -1,0 +1,274 @@
+// The experiment protocol on a scripted backend and detector (issue 5): trials, attempts, removals
+// and planning failures are counted exactly as the paper's §4.2-4.3 say, by hand; the table is
+// recomputed from the log; the log is the same for any number of worker processes and after a
+// resume; bad protocol names fail before anything runs.
+#include <gtest/gtest.h>
+
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "vgrasp/bench/experiment.h"
+#include "vgrasp/core/error.h"
+
+using namespace vgrasp;
+using namespace vgrasp::bench;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Scripted outcomes, one letter per detection:
+//   S: a grasp that succeeds, F: a grasp that fails (closed on nothing), P: a grasp whose planning
+//   fails, N: no grasp.
+struct Script {
+  std::string events;
+  size_t next = 0;
+  char pop() { return next < events.size() ? events[next++] : 'N'; }
+};
+
+class NoKinematics final : public Kinematics {
+ public:
+  Eigen::Isometry3d forward(const JointVector&) const override {
+    return Eigen::Isometry3d::Identity();
+  }
+  Jacobian jacobian(const JointVector&) const override { return Jacobian::Identity(); }
+  std::optional<JointVector> inverse(const Eigen::Isometry3d&,
+                                     const JointVector& c) const override {
+    return c;
+  }
+  JointVector lower() const override { return JointVector::Constant(-10); }
+  JointVector upper() const override { return JointVector::Constant(10); }
+};
+
+class ScriptedRound final : public Round, public Backend {
+ public:
+  ScriptedRound(Script* s) : s_(s) {}
+  Backend& backend() override { return *this; }
+  int objects_placed() const override { return 10; }
+  int objects_in_field() const override { return in_field_; }
+  double completeness(const Observation&) override { return 0.5; }
+  std::string name() const override { return "scripted"; }
+  std::vector<std::string> cameras() const override { return {"cam"}; }
+  Observation observe() override { return {}; }
+  const Kinematics& kinematics() const override { return kin_; }
+  JointVector joints() const override { return JointVector::Zero(); }
+  AttemptResult execute(const SelectedGrasp& g) override {
+    AttemptResult r;
+    const char c = static_cast<char>(g.value);  // the detector put the scripted letter here
+    r.success = c == 'S';
+    r.planning_failure = c == 'P';
+    r.outcome = c == 'S' ? "success" : c == 'P' ? "planning failure" : "closed on nothing";
+    if (r.success) --in_field_;
+    return r;
+  }
+
+ private:
+  Script* s_;
+  int in_field_ = 10;
+  NoKinematics kin_;
+};
+
+class ScriptedDetector final : public GraspDetector {
+ public:
+  explicit ScriptedDetector(Script* s) : s_(s) {}
+  Detection detect(const std::vector<Frame>&, const Kinematics&, const JointVector&,
+                   Rng&) const override {
+    Detection d;
+    d.stages.candidates = 100;
+    d.stages.after_filters = 10;
+    const char c = s_->pop();
+    if (c == 'N') {
+      d.stages.lost_at = "classifier";
+      return d;
+    }
+    SelectedGrasp g;
+    g.value = c;
+    d.best = g;
+    return d;
+  }
+
+ private:
+  Script* s_;
+};
+
+// Both sources of one process share the script of the round being run.
+struct Shared {
+  std::map<uint64_t, std::string> by_seed;
+  Script current;
+};
+
+class SharedRoundSource final : public RoundSource {
+ public:
+  explicit SharedRoundSource(std::shared_ptr<Shared> s) : s_(std::move(s)) {}
+  std::unique_ptr<Round> make(const StageSpec&, uint64_t seed) override {
+    s_->current = Script{s_->by_seed.at(seed), 0};
+    return std::make_unique<ScriptedRound>(&s_->current);
+  }
+
+ private:
+  std::shared_ptr<Shared> s_;
+};
+
+class SharedDetectorSource final : public DetectorSource {
+ public:
+  explicit SharedDetectorSource(std::shared_ptr<Shared> s) : s_(std::move(s)), d_(&s_->current) {}
+  const GraspDetector& detector(const StageSpec&) override { return d_; }
+
+ private:
+  std::shared_ptr<Shared> s_;
+  ScriptedDetector d_;
+};
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / name;
+  fs::remove_all(d);
+  return d;
+}
+
+}  // namespace
+
+TEST(Protocol, RunRoundCountsTrialsAttemptsAndPlanningFailuresAsThePaperDoes) {
+  // trial 0: S            -> attempt, removed
+  // trial 1: N            -> a trial, not an attempt
+  // trial 2: P F          -> planning failure (neither), then a failed attempt
+  // trial 3: P P P        -> three planning failures: the trial ends with no grasp
+  // trial 4: S            -> attempt, removed
+  Script s{"SNPFPPPS"};
+  ScriptedRound r(&s);
+  ScriptedDetector d(&s);
+  ExperimentParams p;
+  p.trials = 5;
+  p.max_planning_failures = 3;
+  const StageSpec st{"steps", 1, DetectorKind::VCloud};
+  const RoundLog log = run_round(st, 0, 1000, r, d, p);
+  const fs::path dir = fresh_dir("vgrasp_protocol_round");
+  fs::create_directories(dir);
+  {
+    std::ofstream f(dir / "trials.jsonl");
+    for (const auto& l : log.trials) f << l << "\n";
+  }
+  const auto sum = summarise((dir / "trials.jsonl").string(), "");
+  ASSERT_EQ(sum.size(), 1u);
+  EXPECT_EQ(sum[0].rounds, 1);
+  EXPECT_EQ(sum[0].trials, 5);
+  EXPECT_EQ(sum[0].attempts, 3);
+  EXPECT_EQ(sum[0].removed, 2);
+  EXPECT_EQ(sum[0].planning_failures, 4);
+  EXPECT_EQ(sum[0].no_grasp, 2);
+  EXPECT_EQ(sum[0].detections, 8);
+  EXPECT_EQ(sum[0].placed, 10);
+  EXPECT_DOUBLE_EQ(sum[0].success_rate(), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(sum[0].removed_share(), 0.2);
+  EXPECT_DOUBLE_EQ(sum[0].completeness, 0.5);
+  EXPECT_DOUBLE_EQ(sum[0].classifier_share(), 0.1);
+  // Every line of the log is one detection (plus the round line); nothing more was consumed.
+  EXPECT_EQ(log.trials.size(), 9u);
+  EXPECT_EQ(s.next, 8u);
+}
+
+TEST(Protocol, ThesisAndVgnRoundsEndOnFailuresInARow) {
+  const StageSpec st{"steps", 1, DetectorKind::Gpd};
+  ExperimentParams p;
+  p.trials = 20;
+  {
+    p.protocol = Protocol::Vgn;  // two failed attempts in a row end the round
+    Script s{
+        "SFSFF"
+        "SSSS"};
+    ScriptedRound r(&s);
+    ScriptedDetector d(&s);
+    run_round(st, 0, 1000, r, d, p);
+    EXPECT_EQ(s.next, 5u);
+  }
+  {
+    p.protocol = Protocol::Thesis;  // three detections in a row without a grasp end the round
+    Script s{
+        "SFNNN"
+        "SSSS"};
+    ScriptedRound r(&s);
+    ScriptedDetector d(&s);
+    run_round(st, 0, 1000, r, d, p);
+    EXPECT_EQ(s.next, 5u);
+  }
+  {
+    p.protocol = Protocol::Paper;  // the paper runs its trials; the field clears after 10 successes
+    Script s{std::string(12, 'S')};
+    ScriptedRound r(&s);
+    ScriptedDetector d(&s);
+    run_round(st, 0, 1000, r, d, p);
+    EXPECT_EQ(s.next, 10u);
+  }
+  EXPECT_THROW(protocol_from_name("fast"), Error);
+}
+
+TEST(Protocol, TheLogIsTheSameForAnyJobCountAndAfterAResume) {
+  // Each worker makes its round source first and its detector source second; they meet through a
+  // per-process object created by the first.
+  const std::map<uint64_t, std::string> scripts = {
+      {1000, "SSFN"}, {1001, "PSNS"}, {1002, "FFFF"}, {1003, "SNSN"}};
+  auto shared = std::make_shared<std::shared_ptr<Shared>>();
+  RoundSourceFactory rounds = [scripts, shared] {
+    *shared = std::make_shared<Shared>();
+    (*shared)->by_seed = scripts;
+    return std::unique_ptr<RoundSource>(new SharedRoundSource(*shared));
+  };
+  DetectorSourceFactory dets = [shared] {
+    return std::unique_ptr<DetectorSource>(new SharedDetectorSource(*shared));
+  };
+  const std::vector<StageSpec> stages = {{"steps", 1, DetectorKind::VCloud},
+                                         {"steps", 1, DetectorKind::Gpd}};
+  ExperimentParams p;
+  p.rounds = 4;
+  p.trials = 4;
+  p.progress = false;
+  const fs::path one = fresh_dir("vgrasp_protocol_j1"), two = fresh_dir("vgrasp_protocol_j2");
+  EXPECT_EQ(run_experiment(stages, p, dets, rounds, one.string()), 8);
+  p.jobs = 2;
+  EXPECT_EQ(run_experiment(stages, p, dets, rounds, two.string()), 8);
+  const std::string log1 = read(one / "trials.jsonl");
+  ASSERT_FALSE(log1.empty());
+  EXPECT_EQ(log1, read(two / "trials.jsonl"));
+  // Kill simulated: one round's file lost; the rerun runs just that round and rewrites the same
+  // log.
+  fs::remove(two / "rounds" / "steps-1cam-gpd_r2.jsonl");
+  EXPECT_EQ(run_experiment(stages, p, dets, rounds, two.string()), 1);
+  EXPECT_EQ(log1, read(two / "trials.jsonl"));
+  EXPECT_EQ(run_experiment(stages, p, dets, rounds, two.string()), 0);
+  // The table recomputed from the log: by hand, per stage, 4 rounds of "SSFN", "PSNS", "FFFF",
+  // "SNSN": attempts 3 + 2 + 4 + 2 = 11, removed 2 + 2 + 0 + 2 = 6, trials 4 + 4 + 4 + 4 = 16
+  // ("PSNS" has 5 detections: the planning failure is not a trial).
+  const auto sum = summarise((one / "trials.jsonl").string(), (one / "timings.jsonl").string());
+  ASSERT_EQ(sum.size(), 2u);
+  for (const auto& s : sum) {
+    EXPECT_EQ(s.attempts, 11);
+    EXPECT_EQ(s.removed, 6);
+    EXPECT_EQ(s.trials, 16);
+    EXPECT_EQ(s.planning_failures, 1);
+    EXPECT_EQ(s.placed, 40);
+  }
+  const std::string md = table2_markdown(sum);
+  EXPECT_NE(md.find("| steps | 1 | vcloud | 4 | 50.0 % | 16 | 11 | 6 | 54.5 % | 15.0 % |"),
+            std::string::npos)
+      << md;
+}
+
+TEST(Protocol, AMalformedTrialLogNamesTheFileAndLine) {
+  const fs::path dir = fresh_dir("vgrasp_protocol_bad");
+  fs::create_directories(dir);
+  std::ofstream(dir / "trials.jsonl") << "{\"event\":\"round\"}\nnot json\n";
+  try {
+    summarise((dir / "trials.jsonl").string(), "");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("trials.jsonl"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("line 1"), std::string::npos) << e.what();
+  }
+}
