@@ -32,3 +32,4 @@ target_include_directories(test_classifier_end_to_end PRIVATE ${HDF5_C_INCLUDE_D
 vgrasp_test(test_arm sim/test_arm.cc)
 vgrasp_test(test_execution sim/test_execution.cc)
 vgrasp_test(test_protocol bench/test_protocol.cc)
+vgrasp_test(test_experiment sim/test_experiment.cc)

@@ -12,3 +12,6 @@ target_compile_definitions(vgrasp_bench_perception PRIVATE VGRASP_SOURCE_DIR="${
 add_executable(vgrasp_bench_classifier bench_classifier.cc)
 target_link_libraries(vgrasp_bench_classifier PRIVATE vgrasp_sim)
 target_compile_definitions(vgrasp_bench_classifier PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
+add_executable(vgrasp_bench_detection bench_detection.cc)
+target_link_libraries(vgrasp_bench_detection PRIVATE vgrasp_sim)
+target_compile_definitions(vgrasp_bench_detection PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")

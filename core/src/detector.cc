@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <thread>
 
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/grasp_image.h"
@@ -71,9 +72,18 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
   auto t = clk::now();
   const GripperGeometry& g = p_.perception.gripper;
   const GraspImageMaker maker(res.mapped_cloud, res.normals, *res.map, g, {});
-  std::vector<GraspImage> images;
-  images.reserve(res.survivors.size());
-  for (const auto& c : res.survivors) images.push_back(maker.make(c));
+  std::vector<GraspImage> images(res.survivors.size());
+  {
+    // Images are independent: split them over the pipeline's threads.
+    const int nt = std::max(1, std::min<int>(p_.threads, static_cast<int>(images.size() / 16 + 1)));
+    std::vector<std::thread> pool;
+    for (int t = 0; t < nt; ++t)
+      pool.emplace_back([&, t] {
+        for (size_t i = static_cast<size_t>(t); i < images.size(); i += static_cast<size_t>(nt))
+          images[i] = maker.make(res.survivors[i]);
+      });
+    for (auto& th : pool) th.join();
+  }
   st.seconds_images = since(t);
   t = clk::now();
   const std::vector<float> scores = clf_.score(images, p_.batch);

@@ -30,6 +30,7 @@ struct DetectorParams {
   double min_tip_height = 0.003;  // m above the table: lower fingertips are infeasible (§3.1.6)
   double joint_limit_margin = 0.087;  // rad (5°) from a limit: infeasible (§3.1.6)
   int batch = 32;                     // classifier chunk (classifier.h)
+  int threads = 2;                    // grasp images in parallel (the classifier has its own)
   void validate() const;
 };
 

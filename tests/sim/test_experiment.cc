@@ -1,0 +1,103 @@
+// The clearing experiment end to end in simulation (issue 5): the same seeds and config give the
+// same trial log byte for byte; bad input (unknown detector or background, weights that do not
+// sum to 1, a drop box out of reach, a bad model) fails before any trial runs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "vgrasp/bench/experiment.h"
+#include "vgrasp/core/error.h"
+#include "vgrasp/sim/grasp_execution.h"
+#include "vgrasp/sim/sim_round.h"
+#include "vgrasp/sim/world.h"
+
+using namespace vgrasp;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kRoot = VGRASP_SOURCE_DIR;
+std::string read(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+TEST(Experiment, SameSeedsAndConfigGiveTheSameTrialLogByteForByte) {
+  bench::DetectorSetup ds;
+  ds.model_path = kRoot + "/models/classifier/lenet_15ch.onnx";
+  ds.params.perception.candidates.num_samples = 400;  // small, to keep the test short
+  sim::SimRoundOptions so;
+  so.scenes_dir = kRoot + "/scenes";
+  bench::ExperimentParams p;
+  p.rounds = 1;
+  p.trials = 2;
+  p.first_seed = 5;  // a development seed
+  p.progress = false;
+  const std::vector<bench::StageSpec> stages = {{"tabletop", 1, DetectorKind::VCloud}};
+  std::string logs[2];
+  for (int run = 0; run < 2; ++run) {
+    const fs::path out =
+        fs::temp_directory_path() / ("vgrasp_experiment_det" + std::to_string(run));
+    fs::remove_all(out);
+    EXPECT_EQ(bench::run_experiment(
+                  stages, p, bench::classifier_detectors(ds),
+                  [so] { return std::make_unique<sim::SimRoundSource>(so); }, out.string()),
+              1);
+    logs[run] = read(out / "trials.jsonl");
+    const auto sum =
+        bench::summarise((out / "trials.jsonl").string(), (out / "timings.jsonl").string());
+    ASSERT_EQ(sum.size(), 1u);
+    EXPECT_EQ(sum[0].rounds, 1);
+    EXPECT_EQ(sum[0].placed, 10);
+    EXPECT_GE(sum[0].trials, 1);
+    EXPECT_GT(sum[0].completeness, 0.3);
+    EXPECT_LE(sum[0].completeness, 1.0);
+    EXPECT_GT(sum[0].seconds_detection, 0.0);
+  }
+  ASSERT_FALSE(logs[0].empty());
+  EXPECT_EQ(logs[0], logs[1]);
+}
+
+TEST(Experiment, BadInputFailsBeforeAnyTrialWithOneClearError) {
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message([] { detector_from_name("vcloud2"); }).find("vcloud2"), std::string::npos);
+  EXPECT_NE(message([] { sim::scene_file(kRoot + "/scenes", "mountains"); }).find("mountains"),
+            std::string::npos);
+  EXPECT_NE(message([] {
+              CostWeights{0.4, 0.4, 0.4, 0.4}.validate();
+            }).find("sum to 1"),
+            std::string::npos);
+  EXPECT_NE(message([] {
+              CostWeights{0.5, 0.6, 0.0, -0.1}.validate();
+            }).find("arm_config"),
+            std::string::npos);
+  EXPECT_NE(message([] { bench::protocol_from_name("fast"); }).find("fast"), std::string::npos);
+  bench::DetectorSetup ds;
+  ds.model_path = "/nonexistent/model.onnx";
+  EXPECT_NE(message([&] { bench::classifier_detectors(ds); }).find("/nonexistent/model.onnx"),
+            std::string::npos);
+  // A drop box 1.5 m behind the robot's base: out of the Mico2's reach.
+  sim::SceneConfig cfg = sim::load_scene(kRoot + "/scenes/tabletop.yaml");
+  const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+  sim::WorldOptions wo;
+  wo.num_objects = 0;
+  wo.settle = false;
+  {
+    sim::World w(cfg, pool, 1, wo);
+    EXPECT_TRUE(sim::drop_pose_reachable(w, GripperGeometry{}, sim::ExecutionParams{}));
+  }
+  cfg.box.center = Eigen::Vector3d(2.0, 0.0, 0.0);
+  sim::World far(cfg, pool, 1, wo);
+  EXPECT_FALSE(sim::drop_pose_reachable(far, GripperGeometry{}, sim::ExecutionParams{}));
+}

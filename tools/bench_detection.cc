@@ -1,0 +1,78 @@
+// Benchmark of the detectors and of grasp execution (issue 5): per background and camera count,
+// the median time of one detection for vcloud, gpd and gpd-heuristic (N = 2000, the shipped
+// classifier), split by stage, with the candidate counts; and the wall time of one simulated
+// attempt (the vcloud grasp executed by the arm). Medians over rounds of different seeds.
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench_util.h"
+#include "vgrasp/core/classifier.h"
+#include "vgrasp/core/detector.h"
+#include "vgrasp/sim/egl_context.h"
+#include "vgrasp/sim/sim_backend.h"
+#include "vgrasp/sim/world.h"
+
+using namespace vgrasp;
+using namespace vgrasp::benchutil;
+
+int main(int argc, char** argv) {
+  const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 5;
+  const std::string root = VGRASP_SOURCE_DIR;
+  const GraspClassifier clf(root + "/models/classifier/lenet_15ch.onnx", 15, 60, 2);
+  DetectorParams dp;
+  const Detector dets[] = {{DetectorKind::VCloud, dp, clf},
+                           {DetectorKind::Gpd, dp, clf},
+                           {DetectorKind::GpdHeuristic, dp, clf}};
+  sim::EglContext egl;
+  std::printf(
+      "vgrasp detection benchmark: N = %d, %d rounds (seeds 300..) per setting, medians\n\n",
+      dp.perception.candidates.num_samples, reps);
+  std::printf("%-9s %4s %-14s %9s %9s %9s %9s %9s %7s %7s %7s\n", "scene", "cams", "detector",
+              "total s", "I-V s", "images s", "clf s", "VII s", "cand", "to clf", "good");
+  std::vector<double> exec_wall, exec_sim;
+  for (const char* name : {"steps", "pillars", "tabletop"})
+    for (int cams : {1, 2}) {
+      sim::SceneConfig cfg = sim::load_scene(root + "/scenes/" + name + ".yaml");
+      sim::use_cameras(cfg, cams);
+      const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+      std::map<int, std::vector<double>> tot, per, img, cls, sel, cand, to_clf, good;
+      for (int i = 0; i < reps; ++i) {
+        sim::World world(cfg, pool, static_cast<uint64_t>(300 + i));
+        sim::SimBackend be(world, egl);
+        const auto obs = be.observe();
+        std::optional<SelectedGrasp> vbest;
+        for (int k = 0; k < 3; ++k) {
+          Rng rng(300 + i, 5);
+          const Detection d = dets[k].detect(obs.frames, be.kinematics(), be.joints(), rng);
+          tot[k].push_back(d.stages.seconds_total);
+          per[k].push_back(d.stages.seconds_perception);
+          img[k].push_back(d.stages.seconds_images);
+          cls[k].push_back(d.stages.seconds_classifier);
+          sel[k].push_back(d.stages.seconds_selection);
+          cand[k].push_back(d.stages.candidates);
+          to_clf[k].push_back(d.stages.after_filters);
+          good[k].push_back(d.stages.classified_good);
+          if (k == 0) vbest = d.best;
+        }
+        if (vbest && cams == 1) {
+          const auto a = clk::now();
+          const auto r = be.execute(*vbest);
+          exec_wall.push_back(ms_since(a) / 1000);
+          exec_sim.push_back(r.execution_seconds);
+        }
+      }
+      for (int k = 0; k < 3; ++k)
+        std::printf("%-9s %4d %-14s %9.3f %9.3f %9.3f %9.3f %9.3f %7.0f %7.0f %7.0f\n", name, cams,
+                    detector_name(dets[k].kind()), median(tot[k]), median(per[k]), median(img[k]),
+                    median(cls[k]), median(sel[k]), median(cand[k]), median(to_clf[k]),
+                    median(good[k]));
+    }
+  std::printf(
+      "\nexecution of one attempt (1 camera, the vcloud grasp): median %.2f s wall for %.1f s "
+      "simulated (%zu attempts)\n",
+      median(exec_wall), median(exec_sim), exec_wall.size());
+  return 0;
+}
