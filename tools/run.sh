@@ -1,7 +1,14 @@
 #!/usr/bin/env bash
-# The main job of the quick start: set up, build, then render a steps scene from both cameras and
-# print a one-screen summary. Extra arguments go to `vgrasp render` (e.g. --scene pillars --seed 7).
+# The main job of the quick start: set up, build, then run a small clearing experiment in
+# simulation — steps background, one camera, the paper's method (vcloud) against the reference
+# (gpd), 2 rounds of 5 trials each on evaluation seeds 1000.. — and print its Table 2. A few
+# minutes on 2 cores. Extra arguments go to `vgrasp experiment` (e.g. --rounds 10 --trials 10, or
+# --full for the paper's 12 stages; see tools/table2.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./tools/build.sh release >/dev/null
-exec ./build/release/tools/vgrasp render --scene steps --seed 1 --out out/quickstart "$@"
+out=out/quickstart
+rm -rf "$out"  # a fresh run each time (an experiment resumes from its folder otherwise)
+./build/release/tools/vgrasp experiment --backgrounds steps --cameras 1 --detectors vcloud,gpd \
+  --rounds 2 --trials 5 --jobs 2 --out "$out" "$@"
+/usr/bin/python3 tools/plot_results.py "$out" >/dev/null && echo "figures: $out/fig15_success.png, fig16_time.png, fig17_removed.png"

@@ -4,7 +4,11 @@
 
 LeNet as in the paper and GPD (gpd-notes.md §(d)): conv 5x5 -> 20, max-pool 2, conv 5x5 -> 50,
 max-pool 2, fully connected 500 with ReLU, fully connected 2. Inputs are the HDF5 uint8 images
-scaled to [0, 1]. The held-out split is by scene seed, so no round contributes to both sides.
+scaled to [0, 1]. The held-out split is by scene seed, so no round contributes to both sides; a
+further share of the training scenes is set aside for validation, and the weights of the epoch with
+the best validation balanced accuracy are kept (the held-out scenes are never used to choose).
+--augment mirrors half of every batch across the closing direction (y of the hand frame): a mirror
+image of a scene is grasped the same way, so the label is unchanged (see mirror_closing()).
 Run with Debian's /usr/bin/python3 (python3-torch, python3-onnx, python3-h5py).
 """
 import argparse
@@ -47,6 +51,23 @@ def load(paths, label):
     return x[keep], y[keep], s[keep]
 
 
+def mirror_closing(x):
+    """Mirrors uint8 grasp images [n, 15, p, p] across the hand's closing direction (y -> -y).
+
+    Layout (core/grasp_image.h): channel = 5 * projection + {|nx|, |ny|, |nz|, depth, shadow}.
+    P1 and P2 have y along their columns: flip the columns. P3 looks along y: its depth-like
+    channels (3, 4) hold 1 - mean(u_y) on occupied pixels (0 = empty), so they become 1 - value
+    there. |n| components do not change sign under a mirror.
+    """
+    x = x.clone()
+    x[:, 0:10] = torch.flip(x[:, 0:10], dims=[3])
+    for ch in (13, 14):
+        v = x[:, ch].to(torch.int16)
+        occupied = v > 0
+        x[:, ch] = torch.where(occupied, (255 - v).clamp(1, 255), v).to(torch.uint8)
+    return x
+
+
 def metrics(logits, y):
     pred = logits.argmax(1)
     tp = int(((pred == 1) & (y == 1)).sum()); tn = int(((pred == 0) & (y == 0)).sum())
@@ -68,6 +89,8 @@ def main():
     ap.add_argument("--batch", type=int, default=64)
     ap.add_argument("--lr", type=float, default=1e-3)
     ap.add_argument("--holdout", type=float, default=0.2, help="share of scenes held out")
+    ap.add_argument("--val", type=float, default=0.1, help="share of training scenes for choosing the epoch")
+    ap.add_argument("--augment", action="store_true", help="mirror half of each batch across the closing direction")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--check-out", help="also write a fixed batch and its scores (HDF5) for the C++ test")
     a = ap.parse_args()
@@ -82,41 +105,69 @@ def main():
     scenes = np.unique(s)
     rng = np.random.default_rng(a.seed)
     held = set(rng.choice(scenes, size=max(1, int(round(a.holdout * len(scenes)))), replace=False).tolist())
+    rest = np.array([v for v in scenes if v not in held])
+    nval = int(round(a.val * len(rest))) if a.val > 0 and len(rest) > 1 else 0
+    val_scenes = set(rng.choice(rest, size=nval, replace=False).tolist()) if nval else set()
     test = np.array([v in held for v in s])
-    xt = torch.from_numpy(x[~test].astype(np.float32) / 255.0); yt = torch.from_numpy(y[~test])
-    xv = torch.from_numpy(x[test].astype(np.float32) / 255.0); yv = torch.from_numpy(y[test])
+    val = np.array([v in val_scenes for v in s])
+    train = ~test & ~val
+    # uint8 in memory, float per batch: 20k images of 15 x 60 x 60 are 1 GB as bytes, 4 GB as floats.
+    xt = torch.from_numpy(x[train]); yt = torch.from_numpy(y[train])
+    xv = torch.from_numpy(x[test]); yv = torch.from_numpy(y[test])
+    xval = torch.from_numpy(x[val]); yval = torch.from_numpy(y[val])
     channels, pixels = x.shape[1], x.shape[2]
+    if a.augment and channels != 15:
+        sys.exit("train_classifier: --augment needs the 15-channel images")
     net = LeNet(channels, pixels)
     # Class weights against imbalance: a net that calls everything negative must not look good.
     pos = max(1, int((yt == 1).sum())); neg = max(1, int((yt == 0).sum()))
     loss_fn = nn.CrossEntropyLoss(weight=torch.tensor([len(yt) / (2 * neg), len(yt) / (2 * pos)], dtype=torch.float32))
     opt = torch.optim.Adam(net.parameters(), lr=a.lr, weight_decay=5e-4)  # GPD's train_net3 settings
+
+    def f32(b):
+        return b.to(torch.float32) / 255.0
+
+    def predict(xs):
+        with torch.no_grad():
+            return torch.cat([net(f32(xs[i:i + 512])) for i in range(0, len(xs), 512)]) if len(xs) else torch.zeros(0, 2)
+
+    print(f"examples: train {len(yt)} ({int((yt == 1).sum())} positive), validation {len(yval)}, "
+          f"held-out {len(yv)} ({int((yv == 1).sum())} positive); scenes {len(scenes)}", flush=True)
     steps = 0
+    best = (-1.0, None, 0)
     for epoch in range(a.epochs):
         perm = torch.randperm(len(yt))
         net.train()
         for i in range(0, len(yt), a.batch):
             idx = perm[i:i + a.batch]
+            xb = xt[idx]
+            if a.augment:
+                half = len(idx) // 2
+                xb = torch.cat([mirror_closing(xb[:half]), xb[half:]])
             opt.zero_grad()
-            loss = loss_fn(net(xt[idx]), yt[idx])
+            loss = loss_fn(net(f32(xb)), yt[idx])
             loss.backward()
             opt.step()
             steps += 1
             if a.max_steps and steps >= a.max_steps:
                 break
         net.eval()
-        with torch.no_grad():
-            m = metrics(net(xv), yv.numpy()) if len(yv) else {}
-        print(f"epoch {epoch + 1}: loss {loss.item():.4f}  held-out {m}", flush=True)
+        mval = metrics(predict(xval), yval.numpy()) if len(yval) else {}
+        score = mval.get("balanced_accuracy", 0.0) if mval else float(epoch)
+        if score > best[0]:
+            best = (score, {k: v.clone() for k, v in net.state_dict().items()}, epoch + 1)
+        print(f"epoch {epoch + 1}: loss {loss.item():.4f}  validation {mval}", flush=True)
         if a.max_steps and steps >= a.max_steps:
             break
+    if best[1] is not None:
+        net.load_state_dict(best[1])
+        print(f"kept epoch {best[2]} (best validation balanced accuracy {best[0]:.3f})")
     net.eval()
     dummy = torch.zeros(1, channels, pixels, pixels)
     torch.onnx.export(net, dummy, a.out, input_names=["x"], output_names=["logits"],
                       dynamic_axes={"x": {0: "n"}, "logits": {0: "n"}}, opset_version=11)
-    with torch.no_grad():
-        m_train = metrics(net(xt), yt.numpy())
-        m_test = metrics(net(xv), yv.numpy()) if len(yv) else {}
+    m_train = metrics(predict(xt), yt.numpy())
+    m_test = metrics(predict(xv), yv.numpy()) if len(yv) else {}
     print(f"train: {m_train}")
     print(f"held-out scenes ({len(held)} of {len(scenes)}): {m_test}")
     if a.check_out:

@@ -1,5 +1,7 @@
 #include "vgrasp/core/perception.h"
 
+#include <algorithm>
+
 #include <chrono>
 #include <tuple>
 
@@ -42,6 +44,20 @@ PerceptionResult perceive(const std::vector<Frame>& frames, const PerceptionPara
   const auto t1 = clk::now();
   res.candidates = generate_candidates(res.mapped_cloud, *res.map, views, p.gripper, p.candidates,
                                        rng, &rep.candidate_stats, &res.normals);
+  if (p.candidates.max_candidates > 0 &&
+      res.candidates.size() > static_cast<size_t>(p.candidates.max_candidates)) {
+    // N candidates as the paper counts them: a uniform subset, in generation order.
+    std::vector<size_t> idx(res.candidates.size());
+    for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    const size_t keep = static_cast<size_t>(p.candidates.max_candidates);
+    for (size_t i = 0; i < keep; ++i) std::swap(idx[i], idx[i + rng.below(idx.size() - i)]);
+    idx.resize(keep);
+    std::sort(idx.begin(), idx.end());
+    std::vector<GraspCandidate> kept;
+    kept.reserve(keep);
+    for (size_t i : idx) kept.push_back(res.candidates[i]);
+    res.candidates.swap(kept);
+  }
   rep.candidates = static_cast<int>(res.candidates.size());
   const auto t2 = clk::now();
   if (p.apply_visibility_filters)

@@ -36,7 +36,10 @@ struct GraspCandidate {
 };
 
 struct CandidateParams {
-  int num_samples = 2000;  // paper §4.1: "we set the number of grasp candidates (N) equal to 2,000"
+  int num_samples = 2000;  // cloud points sampled (GPD's num_samples); each gives ~1.5 hands
+  // paper §4.1: "we set the number of grasp candidates (N) equal to 2,000". perceive() keeps a
+  // uniform random subset of this many hands when the samples give more (0: keep all).
+  int max_candidates = 2000;
   double nn_radius = 0.01;           // m, normals averaged for the Darboux frame (GPD nn_radius)
   double normals_radius = 0.01;      // m, PCA neighbourhood of each normal
   int num_orientations = 8;          // GPD: -90°..67.5° about the curvature axis in 22.5° steps

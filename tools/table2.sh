@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The paper's full Table 2 in simulation: 3 backgrounds x 1, 2 cameras x vcloud, gpd, 10 rounds of
+# 10 trials each (paper §4.2), evaluation seeds 1000..1009, two worker processes. Resumes when run
+# again after an interruption (results/table2/rounds keeps the finished rounds). Writes
+# results/table2/{trials.jsonl, timings.jsonl, table2.md, table2.csv, failures.md, fig15-17}.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./tools/build.sh release >/dev/null
+out=${OUT:-results/table2}
+start=$(date +%s)
+./build/release/tools/vgrasp experiment --full --jobs 2 --out "$out" "$@"
+/usr/bin/python3 tools/plot_results.py "$out"
+echo "wall time: $(( $(date +%s) - start )) s"
