@@ -15,7 +15,8 @@ struct GraspClassifier::Impl {
 
 GraspClassifier::GraspClassifier(const std::string& path, int channels, int pixels, int threads)
     : impl_(std::make_unique<Impl>()), path_(path), channels_(channels), pixels_(pixels) {
-  if (!std::filesystem::exists(path)) throw Error(path + ": classifier model not found (expected an ONNX file)");
+  if (!std::filesystem::exists(path))
+    throw Error(path + ": classifier model not found (expected an ONNX file)");
   try {
     impl_->net = cv::dnn::readNetFromONNX(path);
   } catch (const cv::Exception& e) {
@@ -33,11 +34,13 @@ GraspClassifier::GraspClassifier(const std::string& path, int channels, int pixe
     impl_->net.setInput(probe);
     out = impl_->net.forward();
   } catch (const cv::Exception& e) {
-    throw Error(path + ": model does not accept grasp images of " + std::to_string(channels) + " x " +
-                std::to_string(pixels) + " x " + std::to_string(pixels) + " (" + std::string(e.err) + ")");
+    throw Error(path + ": model does not accept grasp images of " + std::to_string(channels) +
+                " x " + std::to_string(pixels) + " x " + std::to_string(pixels) + " (" +
+                std::string(e.err) + ")");
   }
   if (out.total() != 2)
-    throw Error(path + ": model output has " + std::to_string(out.total()) + " values per image (expected 2 logits)");
+    throw Error(path + ": model output has " + std::to_string(out.total()) +
+                " values per image (expected 2 logits)");
 }
 
 GraspClassifier::~GraspClassifier() = default;
@@ -54,8 +57,9 @@ std::vector<float> GraspClassifier::score(const std::vector<GraspImage>& images,
     for (int i = 0; i < n; ++i) {
       const GraspImage& im = images[start + i];
       if (im.channels != channels_ || im.pixels != pixels_)
-        throw Error(path_ + ": grasp image of " + std::to_string(im.channels) + " x " + std::to_string(im.pixels) +
-                    " px does not match the model's " + std::to_string(channels_) + " x " + std::to_string(pixels_));
+        throw Error(path_ + ": grasp image of " + std::to_string(im.channels) + " x " +
+                    std::to_string(im.pixels) + " px does not match the model's " +
+                    std::to_string(channels_) + " x " + std::to_string(pixels_));
       std::copy(im.data.begin(), im.data.end(), dst + i * per);
     }
     impl_->net.setInput(blob);

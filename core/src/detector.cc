@@ -115,9 +115,11 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     for (int j = 0; j < 6; ++j)
       if (ik->q[j] < lo[j] + p_.joint_limit_margin || ik->q[j] > hi[j] - p_.joint_limit_margin)
         return std::nullopt;
-    Eigen::Isometry3d T_pre = ik->T_world_hand;
-    T_pre.translation() -= p_.pregrasp * T_pre.linear().col(0);
-    if (!kin.inverse(T_pre, ik->q)) return std::nullopt;
+    // The executor comes in along the approach from the pre-grasp pose and lifts straight up
+    // after closing: both lines must be followable without changing IK branch.
+    const Eigen::Vector3d approach = ik->T_world_hand.linear().col(0);
+    if (!line_ik(kin, ik->T_world_hand, -p_.pregrasp * approach, ik->q)) return std::nullopt;
+    if (!line_ik(kin, ik->T_world_hand, Eigen::Vector3d(0, 0, p_.lift), ik->q)) return std::nullopt;
     return ik;
   };
   auto select = [&](const GraspCandidate& c, const GraspIk& ik, double value, CostTerms terms) {

@@ -21,6 +21,22 @@ std::optional<GraspIk> solve_grasp_ik(const Kinematics& k, const Eigen::Isometry
   return best;
 }
 
+std::optional<std::vector<JointVector>> line_ik(const Kinematics& k,
+                                                const Eigen::Isometry3d& T_start,
+                                                const Eigen::Vector3d& shift, JointVector q,
+                                                int steps, double max_jump) {
+  std::vector<JointVector> out;
+  for (int i = 1; i <= steps; ++i) {
+    Eigen::Isometry3d T = T_start;
+    T.translation() += shift * (static_cast<double>(i) / steps);
+    const auto s = k.inverse(T, q);
+    if (!s || joint_distance(*s, q) > max_jump) return std::nullopt;
+    q = *s;
+    out.push_back(q);
+  }
+  return out;
+}
+
 double directional_manipulability(const Jacobian& J, const Eigen::Vector3d& u) {
   const Eigen::Matrix<double, 3, 6> Jv = J.topRows<3>();
   const Eigen::Matrix3d A = Jv * Jv.transpose();

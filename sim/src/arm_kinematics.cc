@@ -45,6 +45,7 @@ struct ArmKinematics::Impl {
   IkParams p;
   JointVector lo, hi;
   std::vector<JointVector> starts;  // fixed pseudo-random starts, drawn once
+  std::optional<JointVector> hint;  // a typical grasp configuration over the field (see below)
 
   void set(const JointVector& q) const {
     for (int j = 0; j < 6; ++j) d->qpos[a.qpos[j]] = q[j];
@@ -100,6 +101,15 @@ ArmKinematics::ArmKinematics(const World& world, const GripperGeometry& g, const
     }
     I.starts.push_back(q);
   }
+  // From the observing (candle) pose most grasp poses need many iterations, or fail and fall back
+  // to the random starts. A top-down grasp over the field centre, solved once, is a start close to
+  // nearly every grasp the detectors propose.
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = Eigen::Vector3d(0, 0, -1);
+  T.linear().col(1) = Eigen::Vector3d(0, 1, 0);
+  T.linear().col(2) = Eigen::Vector3d(-1, 0, 0);
+  T.translation() = Eigen::Vector3d(0.05, 0, 0.12);
+  I.hint = inverse(T, arm_joints(world));
 }
 
 ArmKinematics::~ArmKinematics() { mj_deleteData(impl_->d); }
@@ -123,8 +133,12 @@ std::optional<JointVector> ArmKinematics::inverse(const Eigen::Isometry3d& T_wor
   std::optional<JointVector> best;
   double best_dist = std::numeric_limits<double>::infinity();
   const double lambda2 = I.p.damping * I.p.damping;
-  for (int s = 0; s < std::max(1, I.p.starts); ++s) {
-    JointVector q = s == 0 ? current : I.starts[static_cast<size_t>(s - 1)];
+  // Starts: the current configuration, the hint, then the fixed random ones. The first two stop
+  // the search when they converge (the nearest branch, or the usual one over the field).
+  const int nstarts = std::max(1, I.p.starts) + 1;
+  for (int s = 0; s < nstarts; ++s) {
+    if (s == 1 && !I.hint) continue;
+    JointVector q = s == 0 ? current : s == 1 ? *I.hint : I.starts[static_cast<size_t>(s - 2)];
     bool converged = false;
     for (int it = 0; it < I.p.max_iterations; ++it) {
       I.set(q);
@@ -155,7 +169,7 @@ std::optional<JointVector> ArmKinematics::inverse(const Eigen::Isometry3d& T_wor
       best_dist = dist;
       best = q;
     }
-    if (s == 0) break;  // converged from the current configuration: the nearest branch
+    if (s <= 1) break;
   }
   return best;
 }

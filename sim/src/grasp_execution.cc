@@ -117,22 +117,6 @@ Eigen::Isometry3d body_pose(const World& w, int body) {
   return T;
 }
 
-// IK along a straight Cartesian line from `a` to `b` in `n` steps, each seeded by the previous.
-std::optional<std::vector<JointVector>> line_ik(const Kinematics& k, const Eigen::Isometry3d& a,
-                                                const Eigen::Vector3d& shift, JointVector q,
-                                                int n) {
-  std::vector<JointVector> out;
-  for (int i = 1; i <= n; ++i) {
-    Eigen::Isometry3d T = a;
-    T.translation() += shift * (static_cast<double>(i) / n);
-    const auto s = k.inverse(T, q);
-    if (!s || joint_distance(*s, q) > 0.5) return std::nullopt;  // no jumps between IK branches
-    q = *s;
-    out.push_back(q);
-  }
-  return out;
-}
-
 // IK of the release pose: over the box, approach straight down, the yaw (of four) nearest `from`.
 std::optional<JointVector> drop_ik(const Kinematics& kin, const World& world,
                                    const ExecutionParams& p, const JointVector& from) {
@@ -187,14 +171,14 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
   if (!grasp) return fail_plan("no IK for the grasp pose");
   const Eigen::Isometry3d T_grasp = grasp->T_world_hand;
   const Eigen::Vector3d approach = T_grasp.linear().col(0);
-  Eigen::Isometry3d T_pre = T_grasp;
-  T_pre.translation() -= p.pregrasp * approach;
-  const auto q_pre = kin.inverse(T_pre, grasp->q);
-  if (!q_pre) return fail_plan("no IK for the pre-grasp pose");
-  const auto approach_wps = line_ik(kin, T_pre, p.pregrasp * approach, *q_pre, 4);
-  if (!approach_wps) return fail_plan("no IK along the approach");
-  const auto lift_wps =
-      line_ik(kin, T_grasp, Eigen::Vector3d(0, 0, p.lift), approach_wps->back(), 4);
+  // The approach line is solved backwards from the grasp (as the detector checks it), then run
+  // forwards: pre-grasp -> grasp.
+  const auto back = line_ik(kin, T_grasp, -p.pregrasp * approach, grasp->q);
+  if (!back) return fail_plan("no IK along the approach");
+  const std::optional<JointVector> q_pre = back->back();
+  std::vector<JointVector> approach_wps(back->rbegin() + 1, back->rend());
+  approach_wps.push_back(grasp->q);
+  const auto lift_wps = line_ik(kin, T_grasp, Eigen::Vector3d(0, 0, p.lift), grasp->q);
   if (!lift_wps) return fail_plan("no IK along the lift");
   const std::optional<JointVector> q_drop = drop_ik(kin, world, p, lift_wps->back());
   if (!q_drop) return fail_plan("no IK over the box");
@@ -249,10 +233,10 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
   arm.set_gripper(0.0);
   arm.follow(to_pre->waypoints, p.joint_speed, 0.2, watch_collisions);
   std::vector<JointVector> in{*q_pre};
-  in.insert(in.end(), approach_wps->begin(), approach_wps->end());
-  // Cartesian moves in 4 segments of known length: timed by the approach speed.
-  const double approach_seg = -(p.pregrasp / 4) / p.approach_speed;
-  const double lift_seg = -(p.lift / 4) / p.approach_speed;
+  in.insert(in.end(), approach_wps.begin(), approach_wps.end());
+  // Cartesian moves in 8 segments of known length: timed by the approach speed.
+  const double approach_seg = -(p.pregrasp / 8) / p.approach_speed;
+  const double lift_seg = -(p.lift / 8) / p.approach_speed;
   arm.follow(in, approach_seg, 0.2, watch_collisions);
   const bool pushed =
       target && (world.object_pose(*target).translation() - target_start).norm() > p.push_tolerance;
@@ -260,13 +244,18 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
   r.held = detail::held_object(world);
   Eigen::Isometry3d T_hand_obj0 = Eigen::Isometry3d::Identity();
   const PlacedObject* held = r.held ? &world.objects()[static_cast<size_t>(r.held - 1)] : nullptr;
+  bool lifted = false, carried = false;
+  const double held_z0 = held ? world.object_pose(*held).translation().z() : 0.0;
   if (held)
     T_hand_obj0 = body_pose(world, arm.addresses().link6_body).inverse() * world.object_pose(*held);
   if (held) {
     std::vector<JointVector> up{in.back()};
     up.insert(up.end(), lift_wps->begin(), lift_wps->end());
     arm.follow(up, lift_seg, 0.1, none);
+    const double rise = world.object_pose(*held).translation().z() - held_z0;
+    lifted = rise > 0.5 * p.lift && detail::touched_by_both_fingers(world, r.held);
     arm.follow(to_box->waypoints, p.joint_speed, 0.3, none);
+    carried = detail::touched_by_both_fingers(world, r.held);
     const Eigen::Isometry3d T_hand_obj1 =
         body_pose(world, arm.addresses().link6_body).inverse() * world.object_pose(*held);
     r.slip = (T_hand_obj1.translation() - T_hand_obj0.translation()).norm();
@@ -296,6 +285,9 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
     r.outcome = ExecutionOutcome::ClosedOnNothing;
   } else {
     r.outcome = ExecutionOutcome::DroppedWhileCarrying;
+    r.detail = !lifted    ? "not lifted with the hand"
+               : !carried ? "fell out while carried"
+                          : "released but missed the box";
   }
   return r;
 }

@@ -26,7 +26,8 @@ struct DetectorParams {
   PerceptionParams perception;  // apply_visibility_filters is set from the kind
   CostWeights weights;          // paper §3.3
   HeuristicParams heuristic;
-  double pregrasp = 0.06;         // m: a candidate is reachable only with its pre-grasp pose
+  double pregrasp = 0.06;         // m: a candidate is reachable only with its pre-grasp pose ...
+  double lift = 0.10;             // m: ... and the pose lifted straight up after closing
   double min_tip_height = 0.003;  // m above the table: lower fingertips are infeasible (§3.1.6)
   double joint_limit_margin = 0.087;  // rad (5°) from a limit: infeasible (§3.1.6)
   int batch = 32;                     // classifier chunk (classifier.h)

@@ -40,6 +40,15 @@ struct GraspIk {
 std::optional<GraspIk> solve_grasp_ik(const Kinematics& k, const Eigen::Isometry3d& T_world_hand,
                                       const JointVector& current);
 
+// IK along the straight Cartesian line from T_start to T_start shifted by `shift` (world), in
+// `steps` equal steps, each solved from the previous solution (starting at q_start); nullopt when
+// a step has no solution or jumps by more than `max_jump` rad (another IK branch: the hand would
+// leave the line). The approach and the lift of a grasp are such lines.
+std::optional<std::vector<JointVector>> line_ik(const Kinematics& k,
+                                                const Eigen::Isometry3d& T_start,
+                                                const Eigen::Vector3d& shift, JointVector q_start,
+                                                int steps = 8, double max_jump = 0.5);
+
 // Yoshikawa's velocity manipulability along unit direction u (world): the hand speed along u per
 // unit joint speed, 1 / sqrt(u^T (J_v J_v^T)^-1 u), J_v the linear rows. 0 at a singularity.
 double directional_manipulability(const Jacobian& J, const Eigen::Vector3d& u);

@@ -32,7 +32,7 @@ struct ExecutionParams {
   double close_time = 0.8;        // s
   double close_ctrl = 1.45;       // rad, the gripper command when closed (range 0..1.51)
   double lift = 0.10;             // m straight up after closing
-  double drop_height = 0.12;      // m of the palm above the box rim when releasing
+  double drop_height = 0.08;      // m of the palm above the box rim (fingertips 2 cm above it)
   double open_time = 0.6;         // s with the fingers opening over the box
   double settle_time = 0.4;       // s after release before judging
   double push_tolerance = 0.005;  // m the target may move before closing (pads grazing it)
