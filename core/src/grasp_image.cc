@@ -98,13 +98,22 @@ GraspImage GraspImageMaker::make(const GraspCandidate& c) const {
     const int nx = static_cast<int>(std::ceil(depth / r)),
               ny = static_cast<int>(std::ceil(width / r)),
               nz = static_cast<int>(std::ceil(height / r));
+    // World points of the samples, stepped incrementally; the dense grid is read directly.
+    const MapGridView view = I.map.grid_view();
+    const Eigen::Matrix3d R = c.T_world_hand.linear();
+    const Eigen::Vector3d sx = R.col(0) * (depth / nx), sy = R.col(1) * (width / ny),
+                          sz = R.col(2) * (height / nz);
+    const Eigen::Vector3d p0 =
+        c.T_world_hand * Eigen::Vector3d(0.5 * depth / nx, 0.5 * width / ny - width / 2,
+                                         0.5 * height / nz - height / 2);
     for (int ix = 0; ix < nx; ++ix)
       for (int iy = 0; iy < ny; ++iy)
         for (int iz = 0; iz < nz; ++iz) {
           const double ux = (ix + 0.5) / nx, uy = (iy + 0.5) / ny, uz = (iz + 0.5) / nz;
-          const Eigen::Vector3d q(ux * depth, uy * width - width / 2, uz * height - height / 2);
-          if (I.map.state((c.T_world_hand * q).cast<float>()) != OccupancyMap::State::Unknown)
-            continue;
+          const Eigen::Vector3f w = (p0 + ix * sx + iy * sy + iz * sz).cast<float>();
+          const bool unknown =
+              view.states ? view.at(w) == 0 : I.map.state(w) == OccupancyMap::State::Unknown;
+          if (!unknown) continue;
           // A voxel covers several (smaller) pixels: splat its footprint onto each projection.
           const double hx = 0.5 / nx, hy = 0.5 / ny, hz = 0.5 / nz, e = 1e-9;
           for (int proj = 0; proj < 3; ++proj) {
