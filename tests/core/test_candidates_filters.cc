@@ -235,3 +235,48 @@ TEST(GraspImage, AKnownBoxAtAKnownPoseGivesTheExpectedPattern) {
   EXPECT_THROW(GraspImageMaker(s.cloud, normals, *s.map, s.g, GraspImageParams{60, 7, 0.04}),
                Error);
 }
+
+// The mirror symmetry the training script's augmentation relies on (tools/train_classifier.py,
+// mirror_closing): the image of the hand mirrored across its closing direction (y -> -y) is the
+// image with P1 and P2 flipped left-right and P3's depth and shadow values v -> 1 - v where set.
+TEST(GraspImage, MirroringTheHandAcrossItsClosingDirectionMirrorsTheImage) {
+  Scene s({kBox}, {synthetic::rig_camera(0)});
+  CandidateParams p;
+  p.num_samples = 50;
+  Rng rng(1);
+  std::vector<Eigen::Vector3f> normals;
+  generate_candidates(s.cloud, *s.map, s.views, s.g, p, rng, nullptr, &normals);
+  GraspCandidate c;
+  // Off-centre and tilted, so that the image is not symmetric by itself.
+  const Eigen::Vector3d x = Eigen::Vector3d(0.1, 0.2, -1).normalized();
+  const Eigen::Vector3d y =
+      (Eigen::Vector3d(0.2, 1, 0) - Eigen::Vector3d(0.2, 1, 0).dot(x) * x).normalized();
+  c.T_world_hand.linear().col(0) = x;
+  c.T_world_hand.linear().col(1) = y;
+  c.T_world_hand.linear().col(2) = x.cross(y);
+  c.T_world_hand.translation() = Eigen::Vector3d(0.012, 0.008, 0.06 + s.g.depth - 0.03);
+  GraspCandidate m = c;
+  m.T_world_hand.linear().col(1) *= -1.0;  // a mirror, not a rotation: det = -1
+  const GraspImageMaker maker(s.cloud, normals, *s.map, s.g);
+  const GraspImage a = maker.make(c), b = maker.make(m);
+  const int N = a.pixels;
+  int set = 0, mismatched = 0;
+  for (int ch = 0; ch < 15; ++ch)
+    for (int row = 0; row < N; ++row)
+      for (int col = 0; col < N; ++col) {
+        float expect;
+        if (ch < 10) {
+          expect = a.at(ch, row, N - 1 - col);
+        } else if (ch == 13 || ch == 14) {
+          const float v = a.at(ch, row, col);
+          expect = v > 0 ? 1.f - v : 0.f;
+        } else {
+          expect = a.at(ch, row, col);
+        }
+        set += expect > 0;
+        mismatched += std::abs(b.at(ch, row, col) - expect) > 1e-4f;
+      }
+  EXPECT_GT(set, 1000);
+  // Points exactly on a pixel boundary may fall on either side: allow a handful.
+  EXPECT_LT(mismatched, set / 200) << mismatched << " of " << set;
+}
