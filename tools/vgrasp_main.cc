@@ -76,6 +76,8 @@ experiment options (lists are comma-separated):
   --weights a,b,c,d   eq. 2 weights: visibility, classifier, manipulability, arm config
                       (paper §3.3: 0.4,0.4,0.1,0.1; must sum to 1)
   --samples N, --no-noise, --out DIR (default results/experiment), --model FILE.onnx
+  --diagnose          label every executed grasp with the free hand and GPD's geometric test on
+                      the ground truth (logged as label_physics / label_geometric; ~0.5 s each)
   --full              the paper's 12 stages: all backgrounds x 1,2 cameras x vcloud,gpd, 10 rounds
   A killed run resumes: run the same command again (finished rounds are kept in DIR/rounds).
 
@@ -99,7 +101,7 @@ struct Args {
   std::vector<std::string> backgrounds{"steps"}, detectors{"vcloud", "gpd"};
   std::vector<int> camera_list{1};
   int trials = 10;
-  bool rounds_set = false, full = false;
+  bool rounds_set = false, full = false, diagnose = false;
   std::string protocol = "paper", model, weights;
 };
 
@@ -196,6 +198,8 @@ Args parse(int argc, char** argv) {
       a.weights = val();
     else if (k == "--full")
       a.full = true;
+    else if (k == "--diagnose")
+      a.diagnose = true;
     else if (k == "--trials") {
       a.trials = static_cast<int>(integer(val()));
       if (a.trials <= 0 || a.trials > 1000) throw Error("--trials: expected 1..1000");
@@ -528,6 +532,7 @@ int cmd_experiment(Args a) {
   so.scenes_dir = scenes;
   so.noise = a.noise;
   so.completeness_height = a.completeness_height;
+  so.diagnose = a.diagnose;
   const int ran = bench::run_experiment(
       stages, p, bench::classifier_detectors(ds),
       [so] { return std::make_unique<sim::SimRoundSource>(so); }, out);

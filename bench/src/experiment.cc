@@ -133,6 +133,8 @@ RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
         rec["outcome"] = a.outcome;
         rec["detail"] = a.detail;
         rec["robot_seconds"] = a.execution_seconds;
+        if (a.label_physics >= 0) rec["label_physics"] = a.label_physics;
+        if (a.label_geometric >= 0) rec["label_geometric"] = a.label_geometric;
         if (a.planning_failure) {
           rec["event"] = "planning failure";
           trial_over = detection + 1 >= p.max_planning_failures;
@@ -354,6 +356,18 @@ std::vector<StageSummary> summarise(const std::string& trials_path,
           ++s.attempts;
           s.removed += j.at("success").get<bool>();
           ++outcomes[s.stage.id()][j.at("outcome").get<std::string>()];
+          if (j.contains("label_physics")) {
+            ++s.diagnosed;
+            const bool ok = j.at("success").get<bool>();
+            const bool phys = j.at("label_physics").get<int>() == 1;
+            const bool geo = j.value("label_geometric", 0) == 1;
+            if (ok)
+              s.succeeded_free_hand_ok += phys;
+            else {
+              s.failed_free_hand_ok += phys;
+              s.failed_geometric_ok += geo;
+            }
+          }
           robot_seconds[s.stage.id()] += j.at("robot_seconds").get<double>();
         } else if (ev == "planning failure") {
           ++s.planning_failures;
@@ -456,6 +470,16 @@ std::string failure_breakdown_markdown(const std::vector<StageSummary>& v) {
       first = false;
     }
     o << " |\n";
+  }
+  bool any = false;
+  for (const auto& s : v) any |= s.diagnosed > 0;
+  if (any) {
+    o << "\nDiagnosis (ground-truth labels of the executed grasps, `--diagnose`):\n\n"
+         "| stage | attempts labelled | successes the free hand also lifts | failures the free "
+         "hand lifts | failures GPD's geometric label calls good |\n|---|---|---|---|---|\n";
+    for (const auto& s : v)
+      o << "| " << s.stage.id() << " | " << s.diagnosed << " | " << s.succeeded_free_hand_ok
+        << " | " << s.failed_free_hand_ok << " | " << s.failed_geometric_ok << " |\n";
   }
   return o.str();
 }

@@ -3,6 +3,8 @@
 #include <mujoco/mujoco.h>
 
 #include "vgrasp/sim/arm_kinematics.h"
+#include "vgrasp/sim/ground_truth.h"
+#include "vgrasp/sim/physics_label.h"
 
 namespace vgrasp::sim {
 
@@ -36,6 +38,22 @@ const Kinematics& SimBackend::kinematics() const {
 JointVector SimBackend::joints() const { return arm_joints(*world_); }
 
 bench::AttemptResult SimBackend::execute(const SelectedGrasp& grasp) {
+  int label_phys = -1, label_geo = -1;
+  if (diagnose_) {
+    const ObjectPool pool = load_pool(world_->config().pool_file);
+    SurfaceSamples truth;
+    for (const auto& o : world_->objects())
+      if (pool.objects[o.pool_index].kind() == ObjectSpec::Kind::Primitives)
+        sample_surface(pool.objects[o.pool_index], world_->object_pose(o), o.id, 0.002, truth);
+    label_geo = geometric_label(grasp.candidate, truth, gripper_);
+    WorldOptions ho;
+    ho.free_hand = true;
+    ho.settle = false;
+    World hand(world_->config(), pool, world_->seed(), ho);
+    for (size_t i = 0; i < world_->objects().size(); ++i)
+      hand.set_object_pose(hand.objects()[i], world_->object_pose(world_->objects()[i]));
+    label_phys = physics_label(hand, grasp.candidate, gripper_).success;
+  }
   last_ = execute_grasp(*world_, grasp.candidate.T_world_hand, gripper_,
                         world_->seed() * 1000 + attempts_++, exec_);
   bench::AttemptResult r;
@@ -44,6 +62,8 @@ bench::AttemptResult SimBackend::execute(const SelectedGrasp& grasp) {
   r.planning_failure = last_.outcome == ExecutionOutcome::PlanningFailure;
   r.detail = last_.detail;
   r.execution_seconds = last_.sim_time;
+  r.label_physics = label_phys;
+  r.label_geometric = label_geo;
   return r;
 }
 

@@ -30,6 +30,7 @@ class SimRound final : public bench::Round {
         o_(o),
         seed_(seed) {
     backend_.set_execution(o.execution);
+    backend_.set_diagnose(o.diagnose);
   }
   bench::Backend& backend() override { return backend_; }
   int objects_placed() const override { return static_cast<int>(world_.objects().size()); }

@@ -26,6 +26,10 @@ struct AttemptResult {
   bool planning_failure = false;  // the arm did not move: neither an attempt nor a trial (§4.3)
   std::string detail;
   double execution_seconds = 0;  // of robot time (simulated or real)
+  // Ground-truth diagnosis of the grasp before it was executed, where the backend can tell
+  // (simulation with diagnosis on): 1 / 0 for the free-hand physics label and GPD's geometric
+  // label (sim/physics_label.h, sim/ground_truth.h); -1 when not known. Never seen by a detector.
+  int label_physics = -1, label_geometric = -1;
 };
 
 class Backend {

@@ -108,6 +108,9 @@ struct StageSummary {
   double seconds_execution = 0;            // mean robot time per attempt
   long candidates = 0, after_filters = 0;  // summed over detections
   std::vector<std::pair<std::string, int>> outcomes;  // attempt outcomes and their counts
+  // With --diagnose: attempts labelled, and how the free-hand physics label and the geometric
+  // label judged the grasps that failed under the arm.
+  int diagnosed = 0, failed_free_hand_ok = 0, failed_geometric_ok = 0, succeeded_free_hand_ok = 0;
   double success_rate() const { return attempts ? double(removed) / attempts : 0; }
   double removed_share() const { return placed ? double(removed) / placed : 0; }
   double classifier_share() const { return candidates ? double(after_filters) / candidates : 0; }

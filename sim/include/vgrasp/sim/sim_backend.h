@@ -28,6 +28,9 @@ class SimBackend : public bench::Backend {
   // The last execution in full (target, held object, slip, ...), for the trial log.
   const ExecutionResult& last_execution() const { return last_; }
   void set_execution(const ExecutionParams& p) { exec_ = p; }
+  // Before each execution, label the grasp with the free hand in a copy of the world and with
+  // GPD's geometric test on the ground truth (costs ~0.5 s per attempt; for failure analysis).
+  void set_diagnose(bool on) { diagnose_ = on; }
 
   void set_noise(const NoiseParams& p) { noise_ = p; }
   World& world() { return *world_; }
@@ -43,6 +46,7 @@ class SimBackend : public bench::Backend {
   GripperGeometry gripper_;
   ExecutionParams exec_;
   ExecutionResult last_;
+  bool diagnose_ = false;
 };
 
 }  // namespace vgrasp::sim

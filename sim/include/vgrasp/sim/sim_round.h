@@ -18,6 +18,7 @@ struct SimRoundOptions {
   bool noise = true;                 // false: ideal depth
   double completeness_height = 0.1;  // m, top of the field volume of eq. 3
   ExecutionParams execution;
+  bool diagnose = false;  // SimBackend::set_diagnose: ground-truth labels of every executed grasp
 };
 
 class SimRoundSource final : public bench::RoundSource {
