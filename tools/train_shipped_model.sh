@@ -11,6 +11,6 @@ mkdir -p out/training
   --out out/training/train.h5
 for label in physics geometric; do
   /usr/bin/python3 tools/train_classifier.py --data out/training/train.h5 --label "$label" \
-    --epochs 12 --augment --seed 0 --out "out/training/lenet_15ch_$label.onnx"
+    --epochs 10 --augment --seed 0 --out "out/training/lenet_15ch_$label.onnx"
 done
 cp out/training/lenet_15ch_physics.onnx models/classifier/lenet_15ch.onnx
