@@ -44,6 +44,7 @@ commands:
               detector, rounds of trials executed by the simulated arm; writes the trial log and
               Table 2 (Markdown, CSV) and prints the table
   render   build a scene from a seed, render its cameras, write images, clouds and camera JSON
+  table2             Table 2 recomputed from an experiment folder's logs (--out DIR)
   training-data      grasp images and labels from simulation for the classifier (HDF5)
   perception-report  the per-setting table of steps I-V (completeness, filters, survivors)
   perceive build a scene, observe it and run steps I-V (v-cloud, map, candidates, filters);
@@ -555,6 +556,20 @@ int cmd_experiment(Args a) {
   return 0;
 }
 
+// Table 2 recomputed from an experiment folder's logs alone (trials.jsonl, timings.jsonl).
+int cmd_table2(const Args& a) {
+  const std::string out = a.out == "out/render" ? "results/experiment" : a.out;
+  const auto summary = bench::summarise((fs::path(out) / "trials.jsonl").string(),
+                                        (fs::path(out) / "timings.jsonl").string());
+  const std::string md = bench::table2_markdown(summary);
+  write_file_atomic((fs::path(out) / "table2.md").string(), md);
+  write_file_atomic((fs::path(out) / "table2.csv").string(), bench::table2_csv(summary));
+  write_file_atomic((fs::path(out) / "failures.md").string(),
+                    bench::failure_breakdown_markdown(summary));
+  std::printf("%s\n%s", md.c_str(), bench::failure_breakdown_markdown(summary).c_str());
+  return 0;
+}
+
 int cmd_scenes() {
   for (const auto& e : fs::directory_iterator(fs::path(VGRASP_SOURCE_DIR) / "scenes"))
     if (e.path().extension() == ".yaml" && e.path().stem().string().rfind("rig", 0) != 0)
@@ -573,6 +588,7 @@ int main(int argc, char** argv) {
     if (a.cmd == "perception-report") return cmd_report(a);
     if (a.cmd == "training-data") return cmd_training_data(a);
     if (a.cmd == "experiment") return cmd_experiment(a);
+    if (a.cmd == "table2") return cmd_table2(a);
     if (a.cmd == "-h" || a.cmd == "--help" || a.cmd == "help") {
       std::cout << kUsage;
       return 0;
