@@ -34,3 +34,15 @@ vgrasp_test(test_execution sim/test_execution.cc)
 vgrasp_test(test_protocol bench/test_protocol.cc)
 vgrasp_test(test_experiment sim/test_experiment.cc)
 vgrasp_test(test_hold sim/test_hold.cc)
+vgrasp_test(test_calibration hardware/test_calibration.cc)
+target_link_libraries(test_calibration PRIVATE vgrasp_calibration)
+
+if(VGRASP_HAVE_ROS)
+  # Against a live ROS master (tools/with_rosmaster.sh, started by tools/test.sh and .ci/run).
+  vgrasp_test(test_hardware hardware/test_hardware.cc)
+  target_link_libraries(test_hardware PRIVATE vgrasp_hardware nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_hardware PRIVATE
+    VGRASP_FAKE_CAMERA="$<TARGET_FILE:vgrasp_fake_camera>"
+    VGRASP_FAKE_KINOVA="$<TARGET_FILE:vgrasp_fake_kinova>")
+  add_dependencies(test_hardware vgrasp_fake_camera vgrasp_fake_kinova)
+endif()

@@ -1,5 +1,9 @@
 add_executable(vgrasp vgrasp_main.cc)
-target_link_libraries(vgrasp PRIVATE vgrasp_sim vgrasp_core_pcl spdlog::spdlog mujoco::mujoco)
+target_link_libraries(vgrasp PRIVATE vgrasp_sim vgrasp_core_pcl vgrasp_calibration spdlog::spdlog mujoco::mujoco)
+if(VGRASP_HAVE_ROS)
+  target_link_libraries(vgrasp PRIVATE vgrasp_hardware)
+  target_compile_definitions(vgrasp PRIVATE VGRASP_HAVE_ROS=1)
+endif()
 target_compile_definitions(vgrasp PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
 
 # Benchmarks: programs that print medians, never timed tests.

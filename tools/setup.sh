@@ -14,6 +14,12 @@ PACKAGES=(
   libyaml-cpp-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libhdf5-dev
   # motion planning (the fallback when a straight joint-space path collides)
   libompl-dev
+  # hardware backend (ROS1 from Debian): roscpp, actionlib, the message definitions and C++
+  # generators for the carried kinova_msgs, rosmaster for the end-to-end tests; ChArUco (OpenCV
+  # contrib's aruco) for the extrinsic calibration tool
+  libroscpp-dev libactionlib-dev libsensor-msgs-dev libgeometry-msgs-dev libactionlib-msgs-dev
+  libstd-msgs-dev ros-geometry-msgs ros-actionlib-msgs ros-std-msgs python3-genmsg python3-gencpp
+  python3-rosmaster libopencv-contrib-dev
   # result figures
   python3-matplotlib
   # classifier training (Debian's PyTorch, run with /usr/bin/python3) and its data

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +14,10 @@
 #include <vector>
 
 #include "vgrasp/bench/experiment.h"
+#include "vgrasp/hardware/calibration.h"
+#ifdef VGRASP_HAVE_ROS
+#include "vgrasp/hardware/hardware_backend.h"
+#endif
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/classifier.h"
 #include "vgrasp/core/cloud.h"
@@ -43,6 +48,8 @@ commands:
   experiment  the paper's clearing experiments (§4.2-4.3): stages of background x cameras x
               detector, rounds of trials executed by the simulated arm; writes the trial log and
               Table 2 (Markdown, CSV) and prints the table
+  calibrate  T_world_cam of a camera from one image of a ChArUco board on the field (OpenCV)
+  board      draw the calibration board as a PNG to print (or to texture a simulated one)
   render   build a scene from a seed, render its cameras, write images, clouds and camera JSON
   table2             Table 2 recomputed from an experiment folder's logs (--out DIR)
   training-data      grasp images and labels from simulation for the classifier (HDF5)
@@ -81,6 +88,16 @@ experiment options (lists are comma-separated):
                       the ground truth (logged as label_physics / label_geometric; ~0.5 s each)
   --full              the paper's 12 stages: all backgrounds x 1,2 cameras x vcloud,gpd, 10 rounds
   A killed run resumes: run the same command again (finished rounds are kept in DIR/rounds).
+  --backend B         sim, or hardware: the real arm and cameras through ROS1 (hardware/README.md)
+  --hardware-config F the hardware backend's YAML (driver, camera topics, calibration, limits)
+  --assume-yes        answer the operator's questions with yes (dry runs against the stand-in
+                      driver only: nobody confirms the first motion or judges the attempts)
+
+calibrate: --image FILE --intrinsics fx,fy,cx,cy --board-pose x,y,z,roll,pitch,yaw (m, degrees:
+  the board frame — lower-left corner of the printed image, x right, y up — in the world)
+  [--board SXxSY,square,marker[,DICT]] (default 5x7,0.035,0.026,DICT_4X4_50) [--camera NAME]
+  --out FILE.json
+board: [--board SPEC] [--ppm PIXELS_PER_METRE (default 4000)] --out FILE.png
 
 training-data: rounds of all backgrounds with 1 and 2 cameras -> grasp images + labels (HDF5)
   --rounds K --per-round M --out FILE.h5 [--seed S >= 100000] [--samples N] [--geometric-only]
@@ -104,6 +121,10 @@ struct Args {
   int trials = 10;
   bool rounds_set = false, full = false, diagnose = false;
   std::string protocol = "paper", model, weights;
+  std::string backend = "sim", hardware_config, image, intrinsics, board, board_pose,
+              camera = "camera1";
+  bool assume_yes = false;
+  double ppm = 4000;
 };
 
 std::vector<std::string> split(const std::string& v) {
@@ -115,6 +136,19 @@ std::vector<std::string> split(const std::string& v) {
       cur.clear();
     } else
       cur += c;
+  }
+  return out;
+}
+
+// A comma-separated list of numbers given to `option`; one error naming the option and the item.
+std::vector<double> numbers(const std::string& option, const std::string& v) {
+  std::vector<double> out;
+  for (const auto& item : split(v)) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (*end || !std::isfinite(x))
+      throw Error(option + ": '" + item + "' is not a number (in '" + v + "')");
+    out.push_back(x);
   }
   return out;
 }
@@ -152,10 +186,8 @@ Args parse(int argc, char** argv) {
     } else if (k == "--cameras") {
       const std::string v = val();
       a.camera_list.clear();
-      for (const auto& c : split(v)) {
-        char* end = nullptr;
-        const long n = std::strtol(c.c_str(), &end, 10);
-        if (*end || n < 1 || n > 2) throw Error("--cameras: expected 1, 2 or 1,2, got '" + v + "'");
+      for (double n : numbers(k, v)) {
+        if (n != 1 && n != 2) throw Error("--cameras: expected 1, 2 or 1,2, got '" + v + "'");
         a.camera_list.push_back(static_cast<int>(n));
       }
       if (a.camera_list.empty()) throw Error("--cameras: expected 1, 2 or 1,2");
@@ -199,7 +231,30 @@ Args parse(int argc, char** argv) {
       a.weights = val();
     else if (k == "--full")
       a.full = true;
-    else if (k == "--diagnose")
+    else if (k == "--backend") {
+      a.backend = val();
+      if (a.backend != "sim" && a.backend != "hardware")
+        throw Error("--backend: expected sim or hardware, got '" + a.backend + "'");
+    } else if (k == "--hardware-config")
+      a.hardware_config = val();
+    else if (k == "--assume-yes")
+      a.assume_yes = true;
+    else if (k == "--image")
+      a.image = val();
+    else if (k == "--intrinsics")
+      a.intrinsics = val();
+    else if (k == "--board")
+      a.board = val();
+    else if (k == "--board-pose")
+      a.board_pose = val();
+    else if (k == "--camera")
+      a.camera = val();
+    else if (k == "--ppm") {
+      const auto v = numbers(k, val());
+      if (v.size() != 1 || !(v[0] >= 500 && v[0] <= 20000))
+        throw Error("--ppm: expected 500..20000");
+      a.ppm = v[0];
+    } else if (k == "--diagnose")
       a.diagnose = true;
     else if (k == "--trials") {
       a.trials = static_cast<int>(integer(val()));
@@ -492,8 +547,30 @@ int cmd_experiment(Args a) {
   p.validate();
   std::vector<bench::StageSpec> stages;
   const std::string scenes = (fs::path(VGRASP_SOURCE_DIR) / "scenes").string();
+  const bool hardware = a.backend == "hardware";
+#ifdef VGRASP_HAVE_ROS
+  std::unique_ptr<hardware::HardwareConfig> hw;
+  if (hardware) {
+    if (a.hardware_config.empty()) throw Error("--backend hardware needs --hardware-config FILE");
+    hw = std::make_unique<hardware::HardwareConfig>(
+        hardware::load_hardware_config(a.hardware_config));
+    if (p.jobs != 1)
+      throw Error("--jobs: the hardware backend runs one round at a time (--jobs 1)");
+    const std::string name = sim::load_scene(hw->scene).name;
+    for (const auto& b : a.backgrounds)
+      if (b != name)
+        throw Error("--backgrounds: the set-up in " + a.hardware_config + " is '" + name +
+                    "', not '" + b + "'");
+  }
+#else
+  if (hardware)
+    throw Error("--backend hardware: this build has no ROS1 support (run tools/setup.sh, rebuild)");
+#endif
   for (const auto& b : a.backgrounds) {
     sim::SceneConfig cfg = sim::load_scene(sim::scene_file(scenes, b));
+#ifdef VGRASP_HAVE_ROS
+    if (hw) cfg = sim::load_scene(hw->scene);
+#endif
     for (int c : a.camera_list) {
       if (c > static_cast<int>(cfg.cameras.size()))
         throw Error("--cameras: background '" + b + "' has " + std::to_string(cfg.cameras.size()) +
@@ -516,15 +593,9 @@ int cmd_experiment(Args a) {
                       : a.model;
   ds.params.perception.candidates.num_samples = a.samples;
   if (!a.weights.empty()) {
-    const auto w = split(a.weights);
-    if (w.size() != 4)
+    const auto v = numbers("--weights", a.weights);
+    if (v.size() != 4)
       throw Error("--weights: expected four comma-separated numbers, got '" + a.weights + "'");
-    double v[4];
-    for (int i = 0; i < 4; ++i) {
-      char* end = nullptr;
-      v[i] = std::strtod(w[i].c_str(), &end);
-      if (*end) throw Error("--weights: '" + w[i] + "' is not a number");
-    }
     ds.params.weights = {v[0], v[1], v[2], v[3]};
   }
   ds.params.validate();
@@ -534,9 +605,21 @@ int cmd_experiment(Args a) {
   so.noise = a.noise;
   so.completeness_height = a.completeness_height;
   so.diagnose = a.diagnose;
-  const int ran = bench::run_experiment(
-      stages, p, bench::classifier_detectors(ds),
-      [so] { return std::make_unique<sim::SimRoundSource>(so); }, out);
+  bench::RoundSourceFactory source = [so] { return std::make_unique<sim::SimRoundSource>(so); };
+#ifdef VGRASP_HAVE_ROS
+  std::unique_ptr<hardware::Operator> op;
+  if (hw) {
+    if (a.assume_yes) {
+      std::fprintf(stderr, "vgrasp: --assume-yes: nobody confirms motions or judges attempts\n");
+      op = std::make_unique<hardware::ScriptedOperator>();
+    } else {
+      op = std::make_unique<hardware::TerminalOperator>();
+    }
+    const double h = a.completeness_height;
+    source = [&hw, &op, h] { return std::make_unique<hardware::HardwareRoundSource>(*hw, *op, h); };
+  }
+#endif
+  const int ran = bench::run_experiment(stages, p, bench::classifier_detectors(ds), source, out);
   const auto summary = bench::summarise((fs::path(out) / "trials.jsonl").string(),
                                         (fs::path(out) / "timings.jsonl").string());
   const std::string md = bench::table2_markdown(summary);
@@ -579,6 +662,54 @@ int cmd_scenes() {
 
 }  // namespace
 
+int cmd_board(const Args& a) {
+  if (a.out == "out/render") throw Error("board: --out FILE.png is required");
+  const hardware::BoardSpec b =
+      a.board.empty() ? hardware::BoardSpec{} : hardware::parse_board("--board", a.board);
+  const hardware::Image img = hardware::board_image(b, a.ppm);
+  hardware::write_image(a.out, img);
+  std::printf(
+      "wrote %s: %d x %d px, %dx%d squares of %.1f mm, markers %.1f mm (%s); print at "
+      "%.0f px/m and measure the squares\n",
+      a.out.c_str(), img.width, img.height, b.squares_x, b.squares_y, 1000 * b.square,
+      1000 * b.marker, b.dictionary.c_str(), a.ppm);
+  return 0;
+}
+
+int cmd_calibrate(const Args& a) {
+  if (a.image.empty()) throw Error("calibrate: --image FILE is required");
+  if (a.board_pose.empty())
+    throw Error(
+        "calibrate: --board-pose x,y,z,roll,pitch,yaw (the board in the world) is required");
+  if (a.out == "out/render") throw Error("calibrate: --out FILE.json is required");
+  const auto k = numbers("--intrinsics", a.intrinsics);
+  if (k.size() != 4 || !(k[0] > 0 && k[1] > 0))
+    throw Error(
+        "--intrinsics: expected fx,fy,cx,cy in pixels (camera_info K[0], K[4], K[2], K[5])");
+  const hardware::BoardSpec b =
+      a.board.empty() ? hardware::BoardSpec{} : hardware::parse_board("--board", a.board);
+  const Eigen::Isometry3d T_world_board = hardware::parse_pose("--board-pose", a.board_pose);
+  const hardware::Image img = hardware::read_image(a.image);
+  Intrinsics K{img.width, img.height, k[0], k[1], k[2], k[3]};
+  const auto det = hardware::detect_board(img, K, b);
+  if (!det)
+    throw Error(a.image + ": no ChArUco board of " + std::to_string(b.squares_x) + "x" +
+                std::to_string(b.squares_y) + " squares (" + b.dictionary +
+                ") found (need 6 corners); check --board and the lighting");
+  hardware::CameraCalibration c;
+  c.camera = a.camera;
+  c.T_world_cam = T_world_board * det->T_cam_board.inverse();
+  c.corners = det->corners;
+  c.rms_pixels = det->rms_pixels;
+  hardware::write_calibration(a.out, c);
+  const Eigen::Vector3d t = c.T_world_cam.translation();
+  std::printf(
+      "%s: board found (%d corners, reprojection %.2f px); camera at (%.4f, %.4f, %.4f) m "
+      "in the world; wrote %s\n",
+      a.camera.c_str(), c.corners, c.rms_pixels, t.x(), t.y(), t.z(), a.out.c_str());
+  return 0;
+}
+
 int main(int argc, char** argv) {
   try {
     const Args a = parse(argc, argv);
@@ -589,6 +720,8 @@ int main(int argc, char** argv) {
     if (a.cmd == "training-data") return cmd_training_data(a);
     if (a.cmd == "experiment") return cmd_experiment(a);
     if (a.cmd == "table2") return cmd_table2(a);
+    if (a.cmd == "calibrate") return cmd_calibrate(a);
+    if (a.cmd == "board") return cmd_board(a);
     if (a.cmd == "-h" || a.cmd == "--help" || a.cmd == "help") {
       std::cout << kUsage;
       return 0;

@@ -1,8 +1,5 @@
 #include "vgrasp/bench/experiment.h"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +12,7 @@
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/random.h"
+#include "vgrasp/core/worker_processes.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -70,8 +68,25 @@ RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
   RoundLog log;
   Backend& be = r.backend();
   const json sj = stage_json(stage);
+  // A fault ends the round with a record of where it happened (the backend has stopped the arm).
+  auto record_fault = [&](const char* phase, int trial, int detection, const std::string& what) {
+    log.trials.push_back(json{
+        {"event", "fault"},
+        {"stage", sj},
+        {"round", round},
+        {"trial", trial},
+        {"detection", detection},
+        {"phase", phase},
+        {"detail", what}}.dump());
+  };
   // The round's first observation gives eq. 3's completeness (the paper reports it per round).
-  Observation obs = be.observe();
+  Observation obs;
+  try {
+    obs = be.observe();
+  } catch (const BackendFault& e) {
+    record_fault("observe", -1, -1, e.what());
+    return log;
+  }
   const double P = r.completeness(obs);
   log.trials.push_back(json{
       {"event", "round"},
@@ -88,7 +103,14 @@ RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
     if (p.protocol == Protocol::Thesis && (failed_in_row >= 3 || empty_in_row >= 3)) break;
     if (p.protocol == Protocol::Vgn && failed_in_row >= 2) break;
     for (int detection = 0;; ++detection) {
-      if (!first) obs = be.observe();  // step VIII: perceive again (new noise, new candidates)
+      if (!first) {
+        try {
+          obs = be.observe();  // step VIII: perceive again (new noise, new candidates)
+        } catch (const BackendFault& e) {
+          record_fault("observe", trial, detection, e.what());
+          return log;
+        }
+      }
       first = false;
       Rng rng(seed, 1000 + 16 * static_cast<uint64_t>(trial) + static_cast<uint64_t>(detection));
       const auto t0 = clk::now();
@@ -128,7 +150,14 @@ RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
                         {"score", g.candidate.score},
                         {"q", std::vector<double>(g.q.data(), g.q.data() + 6)}};
         const auto te = clk::now();
-        const AttemptResult a = be.execute(g);
+        AttemptResult a;
+        try {
+          a = be.execute(g);
+        } catch (const BackendFault& e) {
+          record_fault("execute", trial, detection, e.what());
+          log.timings.push_back(tim.dump());
+          return log;
+        }
         tim["seconds_execution_wall"] = std::chrono::duration<double>(clk::now() - te).count();
         rec["outcome"] = a.outcome;
         rec["detail"] = a.detail;
@@ -227,61 +256,29 @@ int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams&
     for (int k = 0; k < p.rounds; ++k)
       if (!fs::exists(round_file(out, s, k))) todo.emplace_back(s, k);
   const int total = static_cast<int>(stages.size()) * p.rounds;
-  int finished = total - static_cast<int>(todo.size());
-  const bool tty = p.progress && isatty(2);
-  auto report = [&] {
-    ++finished;
-    if (tty)
-      std::fprintf(stderr, "\rexperiment: round %d/%d", finished, total);
-    else if (p.progress)
-      std::fprintf(stderr, "experiment: round %d/%d\n", finished, total);
-  };
-  const int jobs = std::min<int>(p.jobs, static_cast<int>(todo.size()));
-  if (jobs <= 1) {
-    run_tasks(todo, p, ds, factory, out, report);
-  } else {
-    int fds[2];
-    if (pipe(fds) != 0) throw Error("experiment: pipe() failed");
-    std::vector<pid_t> pids;
-    for (int j = 0; j < jobs; ++j) {
-      std::vector<std::pair<StageSpec, int>> mine;
-      for (size_t i = static_cast<size_t>(j); i < todo.size(); i += static_cast<size_t>(jobs))
-        mine.push_back(todo[i]);
-      const pid_t pid = fork();
-      if (pid < 0) throw Error("experiment: fork() failed");
-      if (pid == 0) {
-        close(fds[0]);
-        int rc = 0;
-        try {
-          run_tasks(mine, p, ds, factory, out, [&] {
-            const char c = 1;
-            (void)!write(fds[1], &c, 1);
-          });
-        } catch (const std::exception& e) {
-          std::fprintf(stderr, "experiment worker %d: %s\n", j, e.what());
-          rc = 1;
-        }
-        close(fds[1]);
-        _exit(rc);
-      }
-      pids.push_back(pid);
+  const int finished = total - static_cast<int>(todo.size());
+  {
+    ProgressLine progress("experiment: round", finished, total, p.progress);
+    const int jobs = std::min<int>(p.jobs, static_cast<int>(todo.size()));
+    if (jobs <= 1) {
+      run_tasks(todo, p, ds, factory, out, [&] { progress.step(); });
+    } else {
+      // Rounds dealt round-robin, so each worker gets a mix of stages.
+      const bool ok = run_worker_processes(
+          jobs, "experiment",
+          [&](int j, const std::function<void()>& tick) {
+            std::vector<std::pair<StageSpec, int>> mine;
+            for (size_t i = static_cast<size_t>(j); i < todo.size(); i += static_cast<size_t>(jobs))
+              mine.push_back(todo[i]);
+            run_tasks(mine, p, ds, factory, out, tick);
+          },
+          [&] { progress.step(); });
+      if (!ok)
+        throw Error(
+            "experiment: a worker failed (see its message above); finished rounds are kept in " +
+            out + "/rounds, run again to resume");
     }
-    close(fds[1]);
-    char c;
-    while (read(fds[0], &c, 1) == 1) report();
-    close(fds[0]);
-    bool ok = true;
-    for (pid_t pid : pids) {
-      int status = 0;
-      ok = waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0 && ok;
-    }
-    if (!ok)
-      throw Error(
-          "experiment: a worker failed (see its message above); finished rounds are kept "
-          "in " +
-          out + "/rounds, run again to resume");
   }
-  if (tty) std::fprintf(stderr, "\n");
   // Merge in stage and round order.
   std::string trials, timings;
   for (const auto& s : stages)
@@ -342,6 +339,10 @@ std::vector<StageSummary> summarise(const std::string& trials_path,
         j = json::parse(text);
         StageSummary& s = stage_of(j.at("stage"), trials_path, ln);
         const std::string ev = j.at("event").get<std::string>();
+        if (ev == "fault") {
+          ++s.faults;
+          continue;
+        }
         if (ev == "round") {
           ++s.rounds;
           s.placed += j.at("objects_placed").get<int>();
@@ -469,6 +470,7 @@ std::string failure_breakdown_markdown(const std::vector<StageSummary>& v) {
       o << (first ? "" : ", ") << k << " " << n;
       first = false;
     }
+    if (s.faults) o << (first ? "" : "; ") << "backend faults " << s.faults << " (rounds ended)";
     o << " |\n";
   }
   bool any = false;

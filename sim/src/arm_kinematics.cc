@@ -37,6 +37,36 @@ JointVector arm_joints(const World& world) {
   return q;
 }
 
+void set_arm_joints(World& world, const JointVector& q) {
+  const ArmAddresses a = arm_addresses(world);
+  mjData* d = world.data();
+  for (int j = 0; j < 6; ++j) {
+    d->qpos[a.qpos[j]] = q[j];
+    d->qvel[a.dof[j]] = 0;
+  }
+  mj_forward(world.model(), d);
+}
+
+Eigen::Isometry3d end_effector_in_hand(const World& world, const GripperGeometry& g) {
+  const mjModel* m = world.model();
+  const int site = mj_name2id(m, mjOBJ_SITE, "end_effector");
+  const int link6 = arm_addresses(world).link6_body;
+  if (site < 0) throw Error("robot model: no site 'end_effector'");
+  // Both poses relative to link_6 from the model's body/site offsets (no state needed).
+  mjData* d = mj_makeData(m);
+  mj_forward(m, d);
+  auto pose = [&](const double* pos, const double* mat) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(pos[0], pos[1], pos[2]);
+    T.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mat);
+    return T;
+  };
+  const Eigen::Isometry3d T_world_link6 = pose(d->xpos + 3 * link6, d->xmat + 9 * link6);
+  const Eigen::Isometry3d T_world_ee = pose(d->site_xpos + 3 * site, d->site_xmat + 9 * site);
+  mj_deleteData(d);
+  return T_link6_hand(g).inverse() * T_world_link6.inverse() * T_world_ee;
+}
+
 struct ArmKinematics::Impl {
   const mjModel* m;
   mjData* d;

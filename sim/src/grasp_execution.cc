@@ -142,11 +142,58 @@ bool drop_pose_reachable(const World& world, const GripperGeometry& g, const Exe
   return drop_ik(kin, world, p, arm_joints(world)).has_value();
 }
 
+GraspPlan plan_grasp(const World& world, const Kinematics& kin,
+                     const Eigen::Isometry3d& T_world_hand, const JointVector& q_start, int target,
+                     uint64_t seed, const ExecutionParams& p) {
+  GraspPlan plan;
+  plan.q_start = q_start;
+  auto fail = [&](const std::string& why) {
+    plan.failure = why;
+    return plan;
+  };
+  const auto grasp = solve_grasp_ik(kin, T_world_hand, q_start);
+  if (!grasp) return fail("no IK for the grasp pose");
+  plan.T_grasp = grasp->T_world_hand;
+  plan.q_grasp = grasp->q;
+  const Eigen::Vector3d approach = plan.T_grasp.linear().col(0);
+  // The approach line is solved backwards from the grasp (as the detector checks it), then run
+  // forwards: pre-grasp -> grasp.
+  const auto back = line_ik(kin, plan.T_grasp, -p.pregrasp * approach, grasp->q);
+  if (!back) return fail("no IK along the approach");
+  plan.approach.assign(back->rbegin(), back->rend());
+  plan.approach.push_back(grasp->q);
+  const auto lift = line_ik(kin, plan.T_grasp, Eigen::Vector3d(0, 0, p.lift), grasp->q);
+  if (!lift) return fail("no IK along the lift");
+  plan.lift.push_back(grasp->q);
+  plan.lift.insert(plan.lift.end(), lift->begin(), lift->end());
+  const std::optional<JointVector> q_drop = drop_ik(kin, world, p, plan.lift.back());
+  if (!q_drop) return fail("no IK over the box");
+  plan.q_drop = *q_drop;
+  const JointVector lo = kin.lower(), hi = kin.upper();
+  const ArmCollisionChecker checker(world);
+  const auto to_pre =
+      plan_joint_path(checker, q_start, plan.approach.front(), lo, hi, seed, p.planner);
+  if (!to_pre) return fail("no collision-free path to the pre-grasp pose");
+  plan.to_pre = *to_pre;
+  // The carry path is checked against the scene as it is now, with the target (which will be in
+  // the hand) ignored.
+  const auto to_box = [&]() -> std::optional<JointPath> {
+    if (!checker.segment_in_collision(plan.lift.back(), *q_drop, target))
+      return JointPath{{plan.lift.back(), *q_drop}, false};
+    return plan_joint_path(checker, plan.lift.back(), *q_drop, lo, hi, seed + 1, p.planner);
+  }();
+  if (!to_box) return fail("no collision-free path to the box");
+  plan.to_box = *to_box;
+  const auto to_park = plan_joint_path(checker, *q_drop, q_start, lo, hi, seed + 2, p.planner);
+  if (!to_park) return fail("no collision-free path back to the park pose");
+  plan.to_park = *to_park;
+  return plan;
+}
+
 ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_hand,
                               const GripperGeometry& g, uint64_t seed, const ExecutionParams& p) {
   ExecutionResult r;
   const ArmKinematics kin(world, g);
-  const ArmCollisionChecker checker(world);
   const JointVector q_park = arm_joints(world);
   const Eigen::Vector3d centre =
       T_world_hand.translation() + 0.5 * g.depth * T_world_hand.linear().col(0);
@@ -160,42 +207,18 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
       }
     }
   }
-  auto fail_plan = [&](const std::string& why) {
-    r.outcome = ExecutionOutcome::PlanningFailure;
-    r.detail = why;
-    return r;
-  };
-
   // --- Plan everything before the arm moves.
-  const auto grasp = solve_grasp_ik(kin, T_world_hand, q_park);
-  if (!grasp) return fail_plan("no IK for the grasp pose");
-  const Eigen::Isometry3d T_grasp = grasp->T_world_hand;
-  const Eigen::Vector3d approach = T_grasp.linear().col(0);
-  // The approach line is solved backwards from the grasp (as the detector checks it), then run
-  // forwards: pre-grasp -> grasp.
-  const auto back = line_ik(kin, T_grasp, -p.pregrasp * approach, grasp->q);
-  if (!back) return fail_plan("no IK along the approach");
-  const std::optional<JointVector> q_pre = back->back();
-  std::vector<JointVector> approach_wps(back->rbegin() + 1, back->rend());
-  approach_wps.push_back(grasp->q);
-  const auto lift_wps = line_ik(kin, T_grasp, Eigen::Vector3d(0, 0, p.lift), grasp->q);
-  if (!lift_wps) return fail_plan("no IK along the lift");
-  const std::optional<JointVector> q_drop = drop_ik(kin, world, p, lift_wps->back());
-  if (!q_drop) return fail_plan("no IK over the box");
+  const GraspPlan plan = plan_grasp(world, kin, T_world_hand, q_park, r.target, seed, p);
+  if (!plan.failure.empty()) {
+    r.outcome = ExecutionOutcome::PlanningFailure;
+    r.detail = plan.failure;
+    return r;
+  }
   const JointVector lo = kin.lower(), hi = kin.upper();
-  const auto to_pre = plan_joint_path(checker, q_park, *q_pre, lo, hi, seed, p.planner);
-  if (!to_pre) return fail_plan("no collision-free path to the pre-grasp pose");
-  // The carry and return paths are checked against the scene as it is now, with the target
-  // (which will be in the hand) ignored.
-  ArmCollisionChecker carry_checker(world);
-  const auto to_box = [&]() -> std::optional<JointPath> {
-    if (!carry_checker.segment_in_collision(lift_wps->back(), *q_drop, r.target))
-      return JointPath{{lift_wps->back(), *q_drop}, false};
-    return plan_joint_path(carry_checker, lift_wps->back(), *q_drop, lo, hi, seed + 1, p.planner);
-  }();
-  if (!to_box) return fail_plan("no collision-free path to the box");
-  const auto to_park = plan_joint_path(checker, *q_drop, q_park, lo, hi, seed + 2, p.planner);
-  if (!to_park) return fail_plan("no collision-free path back to the park pose");
+  const JointPath* to_pre = &plan.to_pre;
+  const JointPath* to_box = &plan.to_box;
+  const JointPath* to_park = &plan.to_park;
+  const std::optional<JointVector> q_drop = plan.q_drop;
   r.used_planner = to_pre->planned || to_box->planned || to_park->planned;
 
   // --- Execute through the physics.
@@ -232,8 +255,7 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
 
   arm.set_gripper(0.0);
   arm.follow(to_pre->waypoints, p.joint_speed, 0.2, watch_collisions);
-  std::vector<JointVector> in{*q_pre};
-  in.insert(in.end(), approach_wps.begin(), approach_wps.end());
+  const std::vector<JointVector>& in = plan.approach;
   // Cartesian moves in 8 segments of known length: timed by the approach speed.
   const double approach_seg = -(p.pregrasp / 8) / p.approach_speed;
   const double lift_seg = -(p.lift / 8) / p.approach_speed;
@@ -249,9 +271,7 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
   if (held)
     T_hand_obj0 = body_pose(world, arm.addresses().link6_body).inverse() * world.object_pose(*held);
   if (held) {
-    std::vector<JointVector> up{in.back()};
-    up.insert(up.end(), lift_wps->begin(), lift_wps->end());
-    arm.follow(up, lift_seg, 0.1, none);
+    arm.follow(plan.lift, lift_seg, 0.1, none);
     const double rise = world.object_pose(*held).translation().z() - held_z0;
     lifted = rise > 0.5 * p.lift && detail::touched_by_both_fingers(world, r.held);
     arm.follow(to_box->waypoints, p.joint_speed, 0.3, none);

@@ -1,9 +1,6 @@
 #include "vgrasp/sim/training_data.h"
 
 #include <hdf5.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +8,7 @@
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/perception.h"
+#include "vgrasp/core/worker_processes.h"
 #include "vgrasp/sim/ground_truth.h"
 #include "vgrasp/sim/sim_backend.h"
 
@@ -186,69 +184,37 @@ TrainingDataStats generate_training_data(const TrainingDataParams& p, const std:
     throw Error("training data: seeds below 100000 overlap development and evaluation seeds");
   for (const auto& f : p.scene_files) load_scene(f);  // bad scene files fail here, once
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported as vgrasp::Error instead
-  const bool tty = p.progress && isatty(2);
-  int finished = 0;
-  auto report = [&] {
-    ++finished;
-    if (tty)
-      std::fprintf(stderr, "\rtraining data: round %d/%d", finished, p.rounds);
-    else if (p.progress && (finished % std::max(1, p.rounds / 20) == 0 || finished == p.rounds))
-      std::fprintf(stderr, "training data: round %d/%d\n", finished, p.rounds);  // for log files
-  };
   Examples ex;
-  const int jobs = std::min(p.jobs, p.rounds);
-  if (jobs == 1) {
-    generate_rounds(p, 0, p.rounds, ex, report);
-  } else {
-    // Worker processes over contiguous blocks of rounds (each with its own EGL context and MuJoCo
-    // worlds); shards are merged in round order, so the file does not depend on the job count.
-    int fds[2];
-    if (pipe(fds) != 0) throw Error("training data: pipe() failed");
-    std::vector<pid_t> pids;
-    std::vector<std::string> shards;
-    for (int j = 0; j < jobs; ++j) {
-      const int r0 = p.rounds * j / jobs, r1 = p.rounds * (j + 1) / jobs;
-      shards.push_back(path + ".part" + std::to_string(j));
-      const pid_t pid = fork();
-      if (pid < 0) throw Error("training data: fork() failed");
-      if (pid == 0) {
-        close(fds[0]);
-        int rc = 0;
-        try {
-          Examples mine;
-          generate_rounds(p, r0, r1, mine, [&] {
-            const char c = 1;
-            (void)!write(fds[1], &c, 1);
-          });
-          write_h5(shards.back(), mine, p.image);
-        } catch (const std::exception& e) {
-          std::fprintf(stderr, "training data worker %d: %s\n", j, e.what());
-          rc = 1;
-        }
-        close(fds[1]);
-        _exit(rc);
+  {
+    ProgressLine progress("training data: round", 0, p.rounds, p.progress,
+                          std::max(1, p.rounds / 20));
+    const int jobs = std::min(p.jobs, p.rounds);
+    if (jobs == 1) {
+      generate_rounds(p, 0, p.rounds, ex, [&] { progress.step(); });
+    } else {
+      // Worker processes over contiguous blocks of rounds (each with its own EGL context and
+      // MuJoCo worlds); shards are merged in round order, so the file does not depend on the
+      // job count.
+      std::vector<std::string> shards;
+      for (int j = 0; j < jobs; ++j) shards.push_back(path + ".part" + std::to_string(j));
+      const bool ok = run_worker_processes(
+          jobs, "training data",
+          [&](int j, const std::function<void()>& tick) {
+            Examples mine;
+            generate_rounds(p, p.rounds * j / jobs, p.rounds * (j + 1) / jobs, mine, tick);
+            write_h5(shards[static_cast<size_t>(j)], mine, p.image);
+          },
+          [&] { progress.step(); });
+      try {
+        if (!ok) throw Error(path + ": a training-data worker failed (see its message above)");
+        for (const auto& s : shards) append_h5(s, ex, p.image);
+      } catch (...) {
+        for (const auto& s : shards) std::filesystem::remove(s);
+        throw;
       }
-      pids.push_back(pid);
-    }
-    close(fds[1]);
-    char c;
-    while (read(fds[0], &c, 1) == 1) report();
-    close(fds[0]);
-    bool ok = true;
-    for (pid_t pid : pids) {
-      int status = 0;
-      ok = waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0 && ok;
-    }
-    try {
-      if (!ok) throw Error(path + ": a training-data worker failed (see its message above)");
-      for (const auto& s : shards) append_h5(s, ex, p.image);
-    } catch (...) {
       for (const auto& s : shards) std::filesystem::remove(s);
-      throw;
     }
-    for (const auto& s : shards) std::filesystem::remove(s);
   }
-  if (tty) std::fprintf(stderr, "\n");
   write_h5(path, ex, p.image);
   return stats_of(ex, p.rounds);
 }

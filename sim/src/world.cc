@@ -306,7 +306,7 @@ World::World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed, cons
     << "    <material name=\"table\" texture=\"grid\" texrepeat=\"12 12\"/>\n"
     << "    <material name=\"wood\" rgba=\"0.76 0.60 0.38 1\"/>\n"
     << "    <material name=\"box\" rgba=\"0.25 0.45 0.70 1\"/>\n"
-    << assets << "  </asset>\n"
+    << assets << opt.extra_assets << "  </asset>\n"
     << "  <include file=\"robot.xml\"/>\n"
     << includes << "  <worldbody>\n"
     << "    <light directional=\"true\" pos=\"0 0 2\" dir=\"0 0 -1\" diffuse=\"0.6 0.6 0.6\"/>\n"
@@ -341,7 +341,7 @@ World::World(const SceneConfig& cfg, const ObjectPool& pool, uint64_t seed, cons
   }
   x << "    <camera name=\"overview\" pos=\"-0.75 -0.75 0.85\" xyaxes=\"0.7071 -0.7071 0 0.38 0.38 "
        "0.84\" fovy=\"45\"/>\n";
-  x << bodies << "  </worldbody>\n</mujoco>\n";
+  x << bodies << opt.extra_bodies << "  </worldbody>\n</mujoco>\n";
   I.xml = x.str();
   const std::string scene_path = (tmp.path / "scene.xml").string();
   std::ofstream(scene_path) << I.xml;

@@ -10,7 +10,17 @@
 #include "vgrasp/core/frame.h"
 #include "vgrasp/core/kinematics.h"
 
+#include "vgrasp/core/error.h"
+
 namespace vgrasp::bench {
+
+// A backend that cannot go on (a camera topic stopped, the arm driver did not answer or rejected a
+// goal): the backend has already commanded the arm to stop. The experiment records it in the trial
+// log as a "fault" event and ends the round; the log is never left half written.
+class BackendFault : public Error {
+ public:
+  using Error::Error;
+};
 
 struct Observation {
   std::vector<Frame> frames;  // one per active camera, in rig order
@@ -38,12 +48,13 @@ class Backend {
   virtual std::string name() const = 0;
   // Names of the cameras observe() will deliver, in order.
   virtual std::vector<std::string> cameras() const = 0;
-  // Takes one depth frame from every active camera. Throws vgrasp::Error if a camera fails.
+  // Takes one depth frame from every active camera. Throws BackendFault if a camera fails.
   virtual Observation observe() = 0;
   // The arm's kinematics and its current joint angles.
   virtual const Kinematics& kinematics() const = 0;
   virtual JointVector joints() const = 0;
-  // Pre-grasp, approach, close, lift, carry to the box, open, back to the observing pose.
+  // Pre-grasp, approach, close, lift, carry to the box, open, back to the observing pose. Throws
+  // BackendFault when the hardware fails mid-way (after stopping the arm).
   virtual AttemptResult execute(const SelectedGrasp& grasp) = 0;
 };
 

@@ -103,6 +103,7 @@ struct StageSummary {
   StageSpec stage;
   int rounds = 0, trials = 0, attempts = 0, removed = 0, planning_failures = 0, placed = 0;
   int detections = 0, no_grasp = 0;
+  int faults = 0;                          // backend faults (hardware): each ended its round early
   double completeness = 0;                 // mean over rounds
   double seconds_detection = 0;            // mean calculation time per detection (from timings)
   double seconds_execution = 0;            // mean robot time per attempt

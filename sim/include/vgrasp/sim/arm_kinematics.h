@@ -40,6 +40,12 @@ class ArmKinematics final : public Kinematics {
 
 // The arm's joint angles in a World's current state, and their qpos / dof / actuator addresses.
 JointVector arm_joints(const World& world);
+// Puts the arm at q (positions only, velocities zeroed) and updates the kinematics; for a world
+// that mirrors a real arm (the hardware backend plans in one).
+void set_arm_joints(World& world, const JointVector& q);
+// T_hand_ee: the MJCF site `end_effector` (= kinova-ros's end_effector frame, the frame of its
+// tool poses, facts §1.4) in the hand frame; fixed, read off the model.
+Eigen::Isometry3d end_effector_in_hand(const World& world, const GripperGeometry& g);
 struct ArmAddresses {
   int qpos[6], dof[6], actuator[6], gripper_actuator, link6_body;
 };

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "vgrasp/core/gripper.h"
 #include "vgrasp/core/kinematics.h"
@@ -49,6 +50,24 @@ struct ExecutionResult {
   double sim_time = 0.0;      // s simulated
   double slip = 0.0;          // m the held object moved relative to the hand from close to release
 };
+
+// Everything an execution needs, solved before the arm moves: the grasp IK (either half turn),
+// the approach and lift lines, the release pose over the box and the three joint-space transits.
+// The simulated and the real arm execute the same plan.
+struct GraspPlan {
+  std::string failure;  // non-empty: what could not be planned (a planning failure)
+  Eigen::Isometry3d T_grasp = Eigen::Isometry3d::Identity();  // hand pose realised by q_grasp
+  JointVector q_start = JointVector::Zero(), q_grasp = JointVector::Zero(),
+              q_drop = JointVector::Zero();
+  std::vector<JointVector> approach;  // pre-grasp ... grasp, along the approach line
+  std::vector<JointVector> lift;      // grasp ... lifted, straight up
+  JointPath to_pre, to_box, to_park;  // start -> pre-grasp, lifted -> box, box -> start
+};
+// Plans the grasp at T_world_hand from q_start against the world's current state (objects where
+// they are; contacts with object `target` (1-based, 0 = none) ignored on the way to the box).
+GraspPlan plan_grasp(const World& world, const Kinematics& kin,
+                     const Eigen::Isometry3d& T_world_hand, const JointVector& q_start, int target,
+                     uint64_t seed, const ExecutionParams& p = {});
 
 // Executes the grasp whose hand frame is T_world_hand (gripper.h) with arm configuration q_grasp
 // (from Kinematics::inverse). Leaves the world after the attempt with the arm back at the park

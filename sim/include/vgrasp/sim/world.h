@@ -43,6 +43,9 @@ struct WorldOptions {
   // The free-floating KG-2 (models/kg2_hand, driven by the mocap body `hand_target`) instead of the
   // arm: the copy of a scene in which grasps are labelled by simulation (issue 4).
   bool free_hand = false;
+  // Raw MJCF added to <asset> and <worldbody> (file paths absolute): props for tests and tools,
+  // e.g. the printed calibration board (hardware/calibration.h). Never collides with the round.
+  std::string extra_assets, extra_bodies;
 };
 
 // Everything that evolves in a World: restore() puts the physics back exactly as snapshot() saw it.

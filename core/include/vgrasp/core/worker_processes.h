@@ -1,0 +1,34 @@
+// Parallel work over forked processes, as the experiment runner and the training-data generator
+// need it: each worker owns its EGL context and MuJoCo worlds (neither may cross a fork), reports
+// progress ticks through a pipe, and fails on its own without taking the parent down.
+#pragma once
+
+#include <functional>
+#include <string>
+
+namespace vgrasp {
+
+// A progress line "<what>: <unit> k/n" on stderr: rewritten in place on a terminal, and every
+// `every`-th step (and the last) as its own line otherwise, so log files stay short.
+class ProgressLine {
+ public:
+  ProgressLine(std::string what, int done, int total, bool enabled, int every = 1);
+  ~ProgressLine();  // ends the terminal line
+  ProgressLine(const ProgressLine&) = delete;
+  ProgressLine& operator=(const ProgressLine&) = delete;
+  void step();
+
+ private:
+  std::string what_;
+  int done_, total_, every_;
+  bool enabled_, tty_;
+};
+
+// Runs work(j, tick) for j = 0..jobs-1, each in its own forked process; every tick() a worker makes
+// calls on_tick() in the parent. A worker whose work throws prints "<what> worker j: <message>"
+// on stderr and exits non-zero. Returns true when every worker exited with status 0.
+using WorkerBody = std::function<void(int job, const std::function<void()>& tick)>;
+bool run_worker_processes(int jobs, const std::string& what, const WorkerBody& work,
+                          const std::function<void()>& on_tick);
+
+}  // namespace vgrasp

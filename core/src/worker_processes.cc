@@ -1,0 +1,78 @@
+#include "vgrasp/core/worker_processes.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <exception>
+#include <vector>
+
+#include "vgrasp/core/error.h"
+
+namespace vgrasp {
+
+ProgressLine::ProgressLine(std::string what, int done, int total, bool enabled, int every)
+    : what_(std::move(what)),
+      done_(done),
+      total_(total),
+      every_(every < 1 ? 1 : every),
+      enabled_(enabled),
+      tty_(enabled && isatty(2)) {}
+
+ProgressLine::~ProgressLine() {
+  if (tty_ && done_ > 0) std::fprintf(stderr, "\n");
+}
+
+void ProgressLine::step() {
+  ++done_;
+  if (tty_)
+    std::fprintf(stderr, "\r%s %d/%d", what_.c_str(), done_, total_);
+  else if (enabled_ && (done_ % every_ == 0 || done_ == total_))
+    std::fprintf(stderr, "%s %d/%d\n", what_.c_str(), done_, total_);
+}
+
+bool run_worker_processes(int jobs, const std::string& what, const WorkerBody& work,
+                          const std::function<void()>& on_tick) {
+  int fds[2];
+  if (pipe(fds) != 0) throw Error(what + ": pipe() failed");
+  std::fflush(nullptr);  // nothing buffered may be written twice, once by each process
+  std::vector<pid_t> pids;
+  for (int j = 0; j < jobs; ++j) {
+    const pid_t pid = fork();
+    if (pid < 0) {
+      for (pid_t p : pids) waitpid(p, nullptr, 0);
+      close(fds[0]);
+      close(fds[1]);
+      throw Error(what + ": fork() failed");
+    }
+    if (pid == 0) {
+      close(fds[0]);
+      int rc = 0;
+      try {
+        work(j, [&] {
+          const char c = 1;
+          (void)!write(fds[1], &c, 1);
+        });
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s worker %d: %s\n", what.c_str(), j, e.what());
+        rc = 1;
+      }
+      std::fflush(nullptr);
+      close(fds[1]);
+      _exit(rc);  // no atexit handlers or destructors of the parent's objects in the child
+    }
+    pids.push_back(pid);
+  }
+  close(fds[1]);
+  char c;
+  while (read(fds[0], &c, 1) == 1) on_tick();
+  close(fds[0]);
+  bool ok = true;
+  for (pid_t pid : pids) {
+    int status = 0;
+    ok = waitpid(pid, &status, 0) == pid && WIFEXITED(status) && WEXITSTATUS(status) == 0 && ok;
+  }
+  return ok;
+}
+
+}  // namespace vgrasp
