@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(VGRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(VGRASP_HARDWARE "Build the ROS1 hardware backend where Debian's ROS packages are installed" ON)
 option(VGRASP_SANITIZE "Build with address + undefined-behaviour sanitizers" OFF)
 
 if(VGRASP_SANITIZE)

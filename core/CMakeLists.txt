@@ -19,6 +19,7 @@ add_library(vgrasp_core
   src/cost_function.cc
   src/detector.cc
   src/worker_processes.cc
+  src/background.cc
 )
 target_include_directories(vgrasp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vgrasp_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE octomap octomath nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn)

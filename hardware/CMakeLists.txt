@@ -8,6 +8,11 @@ target_link_libraries(vgrasp_calibration PUBLIC vgrasp_core
   PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d
           opencv_aruco)
 
+if(NOT VGRASP_HARDWARE)
+  message(STATUS "vgrasp: VGRASP_HARDWARE=OFF: the ROS1 hardware backend is not built")
+  set(VGRASP_HAVE_ROS OFF PARENT_SCOPE)
+  return()
+endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ROS IMPORTED_TARGET roscpp actionlib sensor_msgs geometry_msgs actionlib_msgs
                   std_msgs)

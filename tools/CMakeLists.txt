@@ -19,3 +19,7 @@ target_compile_definitions(vgrasp_bench_classifier PRIVATE VGRASP_SOURCE_DIR="${
 add_executable(vgrasp_bench_detection bench_detection.cc)
 target_link_libraries(vgrasp_bench_detection PRIVATE vgrasp_sim)
 target_compile_definitions(vgrasp_bench_detection PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
+# Offline analysis of a trial log: grasps that had the background between the fingers.
+add_executable(vgrasp_analyse_failures analyse_failures.cc)
+target_link_libraries(vgrasp_analyse_failures PRIVATE vgrasp_sim mujoco::mujoco nlohmann_json::nlohmann_json)
+target_compile_definitions(vgrasp_analyse_failures PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")

@@ -86,6 +86,9 @@ experiment options (lists are comma-separated):
   --samples N, --no-noise, --out DIR (default results/experiment), --model FILE.onnx
   --diagnose          label every executed grasp with the free hand and GPD's geometric test on
                       the ground truth (logged as label_physics / label_geometric; ~0.5 s each)
+  --skip-background   step IV does not sample on the background (the empty field seen by the
+                      cameras): pillars and step edges fit the hand but cannot be removed. Not
+                      the paper's method; logged in the round records (bench/TABLE2.md)
   --full              the paper's 12 stages: all backgrounds x 1,2 cameras x vcloud,gpd, 10 rounds
   A killed run resumes: run the same command again (finished rounds are kept in DIR/rounds).
   --backend B         sim, or hardware: the real arm and cameras through ROS1 (hardware/README.md)
@@ -123,7 +126,7 @@ struct Args {
   std::string protocol = "paper", model, weights;
   std::string backend = "sim", hardware_config, image, intrinsics, board, board_pose,
               camera = "camera1";
-  bool assume_yes = false;
+  bool assume_yes = false, skip_background = false;
   double ppm = 4000;
 };
 
@@ -239,6 +242,8 @@ Args parse(int argc, char** argv) {
       a.hardware_config = val();
     else if (k == "--assume-yes")
       a.assume_yes = true;
+    else if (k == "--skip-background")
+      a.skip_background = true;
     else if (k == "--image")
       a.image = val();
     else if (k == "--intrinsics")
@@ -544,6 +549,7 @@ int cmd_experiment(Args a) {
   p.trials = a.trials;
   p.first_seed = a.seed == 1 ? 1000 : a.seed;  // 1 is the render default; experiments evaluate
   p.jobs = a.jobs;
+  p.skip_background = a.skip_background;
   p.validate();
   std::vector<bench::StageSpec> stages;
   const std::string scenes = (fs::path(VGRASP_SOURCE_DIR) / "scenes").string();

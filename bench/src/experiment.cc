@@ -88,14 +88,15 @@ RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
     return log;
   }
   const double P = r.completeness(obs);
-  log.trials.push_back(json{
-      {"event", "round"},
-      {"stage", sj},
-      {"round", round},
-      {"seed", seed},
-      {"protocol", protocol_name(p.protocol)},
-      {"objects_placed", r.objects_placed()},
-      {"completeness", P}}.dump());
+  json head{{"event", "round"},
+            {"stage", sj},
+            {"round", round},
+            {"seed", seed},
+            {"protocol", protocol_name(p.protocol)},
+            {"objects_placed", r.objects_placed()},
+            {"completeness", P}};
+  if (p.skip_background) head["skip_background"] = true;  // absent: the paper's method
+  log.trials.push_back(head.dump());
   int failed_in_row = 0, empty_in_row = 0;
   bool first = true;
   for (int trial = 0; trial < p.trials; ++trial) {
@@ -114,7 +115,8 @@ RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
       first = false;
       Rng rng(seed, 1000 + 16 * static_cast<uint64_t>(trial) + static_cast<uint64_t>(detection));
       const auto t0 = clk::now();
-      const Detection d = det.detect(obs.frames, be.kinematics(), be.joints(), rng);
+      const Detection d = det.detect(obs.frames, be.kinematics(), be.joints(), rng,
+                                     p.skip_background ? r.background() : nullptr);
       const double t_detect = std::chrono::duration<double>(clk::now() - t0).count();
       json rec{{"event", ""},
                {"stage", sj},

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <thread>
 
+#include "vgrasp/core/background.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/point_grid.h"
 
@@ -87,7 +88,8 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
   // Samples: uniform without replacement among points above the table plane.
   std::vector<uint32_t> eligible;
   for (uint32_t i = 0; i < P.size(); ++i)
-    if (P[i].z() > p.min_sample_height) eligible.push_back(i);
+    if (P[i].z() > p.min_sample_height && !(p.background && p.background->near(P[i])))
+      eligible.push_back(i);
   const int n = std::min<int>(p.num_samples, static_cast<int>(eligible.size()));
   for (int i = 0; i < n; ++i) std::swap(eligible[i], eligible[i + rng.below(eligible.size() - i)]);
   eligible.resize(static_cast<size_t>(n));

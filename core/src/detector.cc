@@ -51,11 +51,14 @@ Detector::Detector(DetectorKind kind, const DetectorParams& p, const GraspClassi
 }
 
 Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& kin,
-                           const JointVector& current, Rng& rng) const {
+                           const JointVector& current, Rng& rng,
+                           const BackgroundModel* background) const {
   const auto t0 = clk::now();
   Detection out;
   DetectionStages& st = out.stages;
-  PerceptionResult res = perceive(frames, p_.perception, rng);
+  PerceptionParams pp = p_.perception;
+  pp.candidates.background = background;
+  PerceptionResult res = perceive(frames, pp, rng);
   out.perception = res.report;
   st.seconds_perception = since(t0);
   st.candidates = static_cast<int>(res.candidates.size());

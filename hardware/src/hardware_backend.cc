@@ -4,8 +4,10 @@
 #include <cmath>
 #include <sstream>
 
+#include "vgrasp/core/background.h"
 #include "vgrasp/core/completeness.h"
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/perception.h"
 #include "vgrasp/hardware/calibration.h"
 #include "vgrasp/hardware/kinova_client.h"
 #include "vgrasp/hardware/ros_camera.h"
@@ -74,9 +76,14 @@ bench::Observation HardwareBackend::observe() {
   const double after = ros_now();
   bench::Observation obs;
   obs.stamp = after;
-  for (int i = 0; i < active_cameras_; ++i)
-    obs.frames.push_back(
-        impl_->cameras[static_cast<size_t>(i)]->next_frame(after, cfg_.frame_timeout));
+  try {
+    for (int i = 0; i < active_cameras_; ++i)
+      obs.frames.push_back(
+          impl_->cameras[static_cast<size_t>(i)]->next_frame(after, cfg_.frame_timeout));
+  } catch (const BackendFault&) {
+    impl_->arm->stop();  // the arm should be still at the park pose; make sure of it
+    throw;
+  }
   return obs;
 }
 
@@ -85,6 +92,15 @@ const Kinematics& HardwareBackend::kinematics() const { return *impl_->kin; }
 JointVector HardwareBackend::joints() const { return impl_->arm->joints(); }
 
 bench::AttemptResult HardwareBackend::execute(const SelectedGrasp& grasp) {
+  try {
+    return execute_plan(grasp);
+  } catch (const BackendFault&) {
+    impl_->arm->stop();  // whatever failed (joint state, operator, driver), the arm stands still
+    throw;
+  }
+}
+
+bench::AttemptResult HardwareBackend::execute_plan(const SelectedGrasp& grasp) {
   Impl& I = *impl_;
   const auto t0 = std::chrono::steady_clock::now();
   bench::AttemptResult r;
@@ -198,12 +214,21 @@ class HardwareRound final : public bench::Round {
                              empty_.frames.begin() + static_cast<long>(obs.frames.size()));
     return vgrasp::completeness(obs.frames, empty, grid_).p;
   }
+  const BackgroundModel* background() override {
+    if (!background_) {
+      std::vector<Frame> empty(empty_.frames.begin(),
+                               empty_.frames.begin() + static_cast<long>(b_.cameras().size()));
+      background_ = std::make_unique<BackgroundModel>(empty, PerceptionParams{}.workspace);
+    }
+    return background_.get();
+  }
 
  private:
   HardwareBackend& b_;
   const bench::Observation& empty_;
   CompletenessGrid grid_;
   int placed_, successes0_;
+  std::unique_ptr<BackgroundModel> background_;
 };
 
 }  // namespace

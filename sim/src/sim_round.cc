@@ -2,8 +2,10 @@
 
 #include <filesystem>
 
+#include "vgrasp/core/background.h"
 #include "vgrasp/core/completeness.h"
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/perception.h"
 #include "vgrasp/sim/sim_backend.h"
 #include "vgrasp/sim/world.h"
 
@@ -41,19 +43,32 @@ class SimRound final : public bench::Round {
     return n;
   }
   double completeness(const bench::Observation& obs) override {
-    // The same background (same seed) without objects, seen by the same cameras (eq. 3).
-    WorldOptions empty_opt;
-    empty_opt.num_objects = 0;
-    World empty(cfg_, pool_, seed_, empty_opt);
-    SimBackend eb(empty, egl_);
-    const bench::Observation e = eb.observe();
     CompletenessGrid grid;
     grid.volume = Workspace{{-cfg_.field.x() / 2, -cfg_.field.y() / 2, 0.0},
                             {cfg_.field.x() / 2, cfg_.field.y() / 2, o_.completeness_height}};
-    return vgrasp::completeness(obs.frames, e.frames, grid).p;
+    return vgrasp::completeness(obs.frames, empty_field().frames, grid).p;
+  }
+  const BackgroundModel* background() override {
+    if (!background_)
+      background_ =
+          std::make_unique<BackgroundModel>(empty_field().frames, PerceptionParams{}.workspace);
+    return background_.get();
   }
 
  private:
+  // The same background (same seed) without objects, seen by the same cameras (eq. 3), taken
+  // once per round.
+  const bench::Observation& empty_field() {
+    if (!empty_) {
+      WorldOptions empty_opt;
+      empty_opt.num_objects = 0;
+      World empty(cfg_, pool_, seed_, empty_opt);
+      SimBackend eb(empty, egl_);
+      empty_ = std::make_unique<bench::Observation>(eb.observe());
+    }
+    return *empty_;
+  }
+
   SceneConfig cfg_;
   ObjectPool pool_;
   World world_;
@@ -61,6 +76,8 @@ class SimRound final : public bench::Round {
   const EglContext& egl_;
   SimRoundOptions o_;
   uint64_t seed_;
+  std::unique_ptr<bench::Observation> empty_;
+  std::unique_ptr<BackgroundModel> background_;
 };
 
 }  // namespace

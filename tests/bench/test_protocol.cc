@@ -72,8 +72,8 @@ class ScriptedRound final : public Round, public Backend {
 class ScriptedDetector final : public GraspDetector {
  public:
   explicit ScriptedDetector(Script* s) : s_(s) {}
-  Detection detect(const std::vector<Frame>&, const Kinematics&, const JointVector&,
-                   Rng&) const override {
+  Detection detect(const std::vector<Frame>&, const Kinematics&, const JointVector&, Rng&,
+                   const BackgroundModel*) const override {
     Detection d;
     d.stages.candidates = 100;
     d.stages.after_filters = 10;

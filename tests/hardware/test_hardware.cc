@@ -355,6 +355,10 @@ TEST(HardwareFaults, CameraTopicThatStopsEndsTheRoundWithARecord) {
             std::string::npos)
       << f->at("detail");
   EXPECT_EQ(log.back().at("event"), "fault");  // nothing after it: the round ended
+  bool attempt = false;
+  for (const auto& r : log) attempt |= r.at("event") == "attempt";
+  EXPECT_TRUE(attempt) << "the attempt before the fault was lost from the log";
+  EXPECT_TRUE(stopped(rig.record)) << "the arm was not commanded to stop";
 }
 
 TEST(HardwareFaults, ServerThatNeverAnswersIsCancelledAndTheArmStopped) {

@@ -47,6 +47,9 @@ struct ExperimentParams {
   int max_planning_failures = 3;
   int jobs = 1;          // worker processes over rounds; the log does not depend on it
   bool progress = true;  // a progress line on stderr
+  // Step IV skips samples on the background (Round::background(); core/background.h). Not the
+  // paper's method: an extension, recorded in the round record, off by default.
+  bool skip_background = false;
   void validate() const;
 };
 
@@ -59,6 +62,9 @@ class Round {
   virtual int objects_in_field() const = 0;  // placed and not yet removed
   // Paper eq. 3 for the observation (the backend knows its empty field).
   virtual double completeness(const Observation& obs) = 0;
+  // The empty field as a background model, for ExperimentParams::skip_background; nullptr when
+  // the round cannot tell.
+  virtual const BackgroundModel* background() { return nullptr; }
 };
 
 // Makes the rounds of one process (an EGL context, a loaded pool, ...). Called once per worker

@@ -49,6 +49,9 @@ struct CandidateParams {
   double min_width = 0.004;          // m, narrower is noise, not an object
   double palm_thickness = 0.03;      // m behind the palm checked for collision (the wrist)
   double min_sample_height = 0.005;  // m above the table plane z = 0 (GPD sample_above_plane)
+  // Samples on the background are skipped when set (background.h; not owned; an extension of
+  // GPD's table-plane rule to the steps and pillars, off by default as in the paper).
+  const class BackgroundModel* background = nullptr;
   double friction_cone = 20.0 * M_PI / 180.0;  // GPD friction_coeff 20° (antipodal label)
   double antipodal_band = 0.003;               // m, GPD's extremal band
   int antipodal_min_points = 3;                // GPD min_viable is 6 on its 3 mm voxels of dense

@@ -18,6 +18,8 @@
 
 namespace vgrasp {
 
+class BackgroundModel;
+
 enum class DetectorKind { VCloud, Gpd, GpdHeuristic };
 DetectorKind detector_from_name(const std::string& name);  // throws, listing the names
 const char* detector_name(DetectorKind k);
@@ -67,8 +69,10 @@ class GraspDetector {
  public:
   virtual ~GraspDetector() = default;
   // One detection from the frames of one observation; `current` is the arm's configuration.
+  // With `background` (background.h), step IV does not sample on it.
   virtual Detection detect(const std::vector<Frame>& frames, const Kinematics& kin,
-                           const JointVector& current, Rng& rng) const = 0;
+                           const JointVector& current, Rng& rng,
+                           const BackgroundModel* background = nullptr) const = 0;
 };
 
 class Detector final : public GraspDetector {
@@ -76,7 +80,8 @@ class Detector final : public GraspDetector {
   Detector(DetectorKind kind, const DetectorParams& p, const GraspClassifier& classifier);
   DetectorKind kind() const { return kind_; }
   Detection detect(const std::vector<Frame>& frames, const Kinematics& kin,
-                   const JointVector& current, Rng& rng) const override;
+                   const JointVector& current, Rng& rng,
+                   const BackgroundModel* background = nullptr) const override;
 
  private:
   DetectorKind kind_;

@@ -43,6 +43,7 @@ class HardwareBackend final : public bench::Backend {
   int stops() const;  // how often the arm was commanded to stop
 
  private:
+  bench::AttemptResult execute_plan(const SelectedGrasp& grasp);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   HardwareConfig cfg_;
