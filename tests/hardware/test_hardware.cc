@@ -120,6 +120,7 @@ struct Rig {
                         << "background_seed: " << kSeed << "\n"
                         << "driver: " << ns << "/m1n6s200_driver\n"
                         << "action_timeout: 3\nserver_timeout: 20\nframe_timeout: 3\n"
+                        << "joint_state_timeout: 3\n"  // loaded CI machines
                         << "cameras:\n  - name: camera1\n    depth_topic: " << ns
                         << "/camera/depth/image_rect_raw\n    info_topic: " << ns
                         << "/camera/depth/camera_info\n    calibration: camera1.json\n";
