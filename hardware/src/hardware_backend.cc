@@ -142,12 +142,16 @@ bench::AttemptResult HardwareBackend::execute_plan(const SelectedGrasp& grasp) {
   auto tool_pose = [&](const Eigen::Isometry3d& T_world_hand) {
     I.arm->move_tool_pose(T_base_world * T_world_hand * I.T_hand_ee);
   };
-  // Joint paths as waypoints no farther apart than max_joint_step.
+  // Joint paths as waypoints no farther apart than max_joint_step, starting from where the arm
+  // really is (after tool-pose moves the driver's own IK may have left it a little off the plan).
   auto follow = [&](const std::vector<JointVector>& wps) {
-    for (size_t i = 1; i < wps.size(); ++i) {
-      const double span = (wps[i] - wps[i - 1]).cwiseAbs().maxCoeff();
+    JointVector from = I.arm->joints();
+    for (const auto& to : wps) {
+      const double span = (to - from).cwiseAbs().maxCoeff();
+      if (span < 1e-4) continue;
       const int n = std::max(1, static_cast<int>(std::ceil(span / cfg_.safety.max_joint_step)));
-      for (int k = 1; k <= n; ++k) I.arm->move_joints(wps[i - 1] + (wps[i] - wps[i - 1]) * k / n);
+      for (int k = 1; k <= n; ++k) I.arm->move_joints(from + (to - from) * k / n);
+      from = to;
     }
   };
   // Cartesian lines as tool-pose goals no longer than max_cartesian_step.
