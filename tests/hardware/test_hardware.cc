@@ -168,6 +168,21 @@ JointVector goal_joints(const json& g) {
   return q;
 }
 
+// The vcloud detector's grasp for what the backend sees (up to three observations).
+std::optional<SelectedGrasp> pick_grasp(hardware::HardwareBackend& be) {
+  bench::DetectorSetup ds;
+  ds.model_path = kModel;
+  const auto dets = bench::classifier_detectors(ds)();
+  std::optional<SelectedGrasp> best;
+  for (int k = 0; k < 3 && !best; ++k) {
+    Rng rng(kSeed, 77 + k);
+    best = dets->detector({"steps", 1, DetectorKind::VCloud})
+               .detect(be.observe().frames, be.kinematics(), be.joints(), rng)
+               .best;
+  }
+  return best;
+}
+
 }  // namespace
 
 TEST(HardwareBackend, ObservesDetectsAndSendsGoalsInOrderFrameAndUnits) {
@@ -190,16 +205,7 @@ TEST(HardwareBackend, ObservesDetectsAndSendsGoalsInOrderFrameAndUnits) {
     }
   EXPECT_GT(valid, f.depth.size() / 2);
 
-  bench::DetectorSetup ds;
-  ds.model_path = kModel;
-  const auto dets = bench::classifier_detectors(ds)();
-  bench::StageSpec stage{"steps", 1, DetectorKind::VCloud};
-  std::optional<SelectedGrasp> best;
-  for (int k = 0; k < 3 && !best; ++k) {
-    Rng rng(kSeed, 77 + k);
-    best =
-        dets->detector(stage).detect(be.observe().frames, be.kinematics(), be.joints(), rng).best;
-  }
+  const std::optional<SelectedGrasp> best = pick_grasp(be);
   ASSERT_TRUE(best) << "the vcloud detector found no grasp in three observations";
 
   const bench::AttemptResult a = be.execute(*best);
@@ -267,16 +273,7 @@ TEST(HardwareBackend, FullyClosedFingersAreClosedOnNothing) {
   Rig rig("empty", {});  // the fake closes fully: nothing in the hand
   hardware::ScriptedOperator op;
   hardware::HardwareBackend be(rig.cfg, op);
-  bench::DetectorSetup ds;
-  ds.model_path = kModel;
-  const auto dets = bench::classifier_detectors(ds)();
-  std::optional<SelectedGrasp> best;
-  for (int k = 0; k < 3 && !best; ++k) {
-    Rng rng(kSeed, 77 + k);
-    best = dets->detector({"steps", 1, DetectorKind::VCloud})
-               .detect(be.observe().frames, be.kinematics(), be.joints(), rng)
-               .best;
-  }
+  const std::optional<SelectedGrasp> best = pick_grasp(be);
   ASSERT_TRUE(best);
   const bench::AttemptResult a = be.execute(*best);
   EXPECT_EQ(a.outcome, "closed on nothing") << a.detail;

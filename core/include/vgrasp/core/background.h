@@ -16,10 +16,11 @@ namespace vgrasp {
 
 class BackgroundModel {
  public:
-  // Cells of side `cell` (m) holding a point of the empty-field frames within `ws`.
+  // Cells of side `cell` (m) holding a point of the empty-field frames within `ws`; the default
+  // is the map resolution r = 3 mm (paper §2.4).
   BackgroundModel(const std::vector<Frame>& empty_field, const Workspace& ws, double cell = 0.003);
   // True when p lies in an occupied cell or one of its 26 neighbours (within 1-2 cells: 3-6 mm
-  // with the default cell, the map resolution r).
+  // with the default cell).
   bool near(const Eigen::Vector3f& p) const;
   size_t cells() const { return cells_.size(); }
 
