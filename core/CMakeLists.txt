@@ -15,6 +15,7 @@ add_library(vgrasp_core
   src/pictures.cc
   src/grasp_image.cc
   src/classifier.cc
+  src/grasp_scorer.cc
   src/kinematics.cc
   src/cost_function.cc
   src/detector.cc

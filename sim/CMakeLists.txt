@@ -14,6 +14,7 @@ add_library(vgrasp_sim
   src/arm_motion.cc
   src/grasp_execution.cc
   src/sim_round.cc
+  src/oracle_scorer.cc
 )
 target_include_directories(vgrasp_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vgrasp_sim

@@ -23,13 +23,15 @@ int main(int argc, char** argv) {
   const std::string root = VGRASP_SOURCE_DIR;
   const GraspClassifier clf(root + "/models/classifier/lenet_15ch.onnx", 15, 60, 2);
   DetectorParams dp;
-  const Detector dets[] = {{DetectorKind::VCloud, dp, clf},
-                           {DetectorKind::Gpd, dp, clf},
-                           {DetectorKind::GpdHeuristic, dp, clf}};
+  const ClassifierScorer scorer(clf, dp.perception.gripper);
+  const Detector dets[] = {{DetectorKind::VCloud, dp, scorer},
+                           {DetectorKind::Gpd, dp, scorer},
+                           {DetectorKind::GpdHeuristic, dp, scorer}};
   sim::EglContext egl;
   std::printf(
-      "vgrasp detection benchmark: N = %d, %d rounds (seeds 300..) per setting, medians\n\n",
-      dp.perception.candidates.num_samples, reps);
+      "vgrasp detection benchmark: N = %d hand poses, %d rounds (seeds 300..) per setting, "
+      "medians\n\n",
+      dp.perception.candidates.num_candidates, reps);
   std::printf("%-9s %4s %-14s %9s %9s %9s %9s %9s %7s %7s %7s\n", "scene", "cams", "detector",
               "total s", "I-V s", "images s", "clf s", "VII s", "cand", "to clf", "good");
   std::vector<double> exec_wall, exec_sim;

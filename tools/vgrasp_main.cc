@@ -68,7 +68,8 @@ render options:
   --dump-mjcf FILE    also write the composed MuJoCo model
 
 perceive options: --scene, --seed, --cameras, --out, --no-noise as above, and
-  --samples N         candidates sampled (paper §4.1: 2000)                (default 2000)
+  --candidates N      N of step IV: hand poses evaluated = samples x 8 orientations, as the
+                      paper's §4.1/§4.6 count it (core/candidates.h)       (default 2000)
   --reference         no v-cloud filters (the reference method's candidate set)
   --completeness-height H  top of the field volume for eq. 3 (m)            (default 0.1)
 
@@ -83,7 +84,12 @@ experiment options (lists are comma-separated):
   --jobs J            worker processes over rounds (same log for any J)    (default 1)
   --weights a,b,c,d   eq. 2 weights: visibility, classifier, manipulability, arm config
                       (paper §3.3: 0.4,0.4,0.1,0.1; must sum to 1)
-  --samples N, --no-noise, --out DIR (default results/experiment), --model FILE.onnx
+  --candidates N, --no-noise, --out DIR (default results/experiment), --model FILE.onnx
+  --scorer S          step VI: onnx (the shipped LeNet), or an oracle from the ground truth:
+                      oracle-geometric (GPD's antipodal test on the true shapes) or
+                      oracle-physics (the free KG-2 on a copy of the round, labelling in the
+                      detector's ranking until K pass); in every record  (default onnx)
+  --oracle-k K        oracle-physics: positives to find per detection      (default 1)
   --diagnose          label every executed grasp with the free hand and GPD's geometric test on
                       the ground truth (logged as label_physics / label_geometric; ~0.5 s each)
   --skip-background   step IV does not sample on the background (the empty field seen by the
@@ -103,7 +109,7 @@ calibrate: --image FILE --intrinsics fx,fy,cx,cy --board-pose x,y,z,roll,pitch,y
 board: [--board SPEC] [--ppm PIXELS_PER_METRE (default 4000)] --out FILE.png
 
 training-data: rounds of all backgrounds with 1 and 2 cameras -> grasp images + labels (HDF5)
-  --rounds K --per-round M --out FILE.h5 [--seed S >= 100000] [--samples N] [--geometric-only]
+  --rounds K --per-round M --out FILE.h5 [--seed S >= 100000] [--candidates N] [--geometric-only]
   --jobs J            worker processes over rounds (same file for any J)  (default 1)
 
 perception-report: steps I-V on every background x 1 and 2 cameras; prints a Markdown table
@@ -115,7 +121,7 @@ struct Args {
   uint64_t seed = 1;
   int cameras = 0;
   bool noise = true, reference = false;
-  int samples = 2000, rounds = 5, per_round = 40, jobs = 1;
+  int candidates = 2000, rounds = 5, per_round = 40, jobs = 1, oracle_k = 1;
   bool geometric_only = false;
   double completeness_height = 0.1;
   std::vector<std::string> objects;
@@ -123,7 +129,7 @@ struct Args {
   std::vector<int> camera_list{1};
   int trials = 10;
   bool rounds_set = false, full = false, diagnose = false;
-  std::string protocol = "paper", model, weights;
+  std::string protocol = "paper", model, weights, scorer = "onnx";
   std::string backend = "sim", hardware_config, image, intrinsics, board, board_pose,
               camera = "camera1";
   bool assume_yes = false, skip_background = false;
@@ -210,8 +216,19 @@ Args parse(int argc, char** argv) {
       a.per_round = static_cast<int>(integer(val()));
       if (a.per_round <= 0 || a.per_round > 100000) throw Error("--per-round: expected 1..100000");
     } else if (k == "--samples") {
-      a.samples = static_cast<int>(integer(val()));
-      if (a.samples <= 0 || a.samples > 100000) throw Error("--samples: expected 1..100000");
+      throw Error(
+          "--samples: replaced by --candidates N, N counted as the paper does: hand poses "
+          "(samples x 8 orientations; --samples 250 is --candidates 2000)");
+    } else if (k == "--candidates") {
+      a.candidates = static_cast<int>(integer(val()));
+      if (a.candidates < 8 || a.candidates > 1000000)
+        throw Error("--candidates: expected hand poses in 8..1000000 (paper §4.1: 2000)");
+    } else if (k == "--scorer") {
+      a.scorer = val();
+      check_scorer_name(a.scorer);
+    } else if (k == "--oracle-k") {
+      a.oracle_k = static_cast<int>(integer(val()));
+      if (a.oracle_k <= 0 || a.oracle_k > 1000) throw Error("--oracle-k: expected 1..1000");
     } else if (k == "--rounds") {
       a.rounds_set = true;
       a.rounds = static_cast<int>(integer(val()));
@@ -378,20 +395,22 @@ Completeness scene_completeness(const sim::SceneConfig& cfg, const sim::ObjectPo
 }
 
 int cmd_report(const Args& a) {
-  // Per setting (background x cameras): completeness, candidates, removals per filter, survivors.
+  // Per setting (background x cameras): completeness, N, collision-free hands, removals per filter,
+  // what reaches the classifier for both methods, as shares of N (paper §4.6).
   sim::EglContext egl;
   std::printf(
-      "| background | cameras | completeness | candidates | palm not in v-cloud | palm within 2r | "
-      "finger not in "
-      "v-cloud | V_g < 0.9 | reach classifier | share | steps I-V (ms) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "| background | cameras | completeness | N (poses) | collision-free = reference's "
+      "classifier input | palm not in v-cloud | palm within 2r | finger not in v-cloud | V_g < 0.9 "
+      "| proposed's classifier input | share of N: proposed | paper | share of N: reference | "
+      "paper | steps I-V (ms) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const char* name : {"steps", "pillars", "tabletop"})
     for (int cams : {1, 2}) {
       sim::SceneConfig cfg = sim::load_scene(scene_path(name));
       sim::use_cameras(cfg, cams);
       if (!a.noise) cfg.noise.enabled = false;
       const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
-      double P = 0, nc = 0, r1 = 0, r2 = 0, r3 = 0, r4 = 0, ns = 0, t = 0;
+      double P = 0, np = 0, nc = 0, r1 = 0, r2 = 0, r3 = 0, r4 = 0, ns = 0, t = 0;
       for (int i = 0; i < a.rounds; ++i) {
         const uint64_t seed = a.seed + static_cast<uint64_t>(i);
         sim::World world(cfg, pool, seed);
@@ -399,10 +418,11 @@ int cmd_report(const Args& a) {
         const auto obs = backend.observe();
         P += scene_completeness(cfg, pool, seed, obs.frames, egl, a.completeness_height).p;
         PerceptionParams pp;
-        pp.candidates.num_samples = a.samples;
+        pp.candidates.num_candidates = a.candidates;
         Rng rng(seed, 7);
         const PerceptionResult res = perceive(obs.frames, pp, rng);
         const auto& r = res.report;
+        np += r.poses;
         nc += r.candidates;
         r1 += r.filters.removed_palm_not_visible;
         r2 += r.filters.removed_palm_too_close;
@@ -412,10 +432,15 @@ int cmd_report(const Args& a) {
         t += 1000 * r.seconds_total;
       }
       const double k = a.rounds;
+      // Paper §4.6 gives the shares for the steps background only.
+      const bool steps = std::string(name) == "steps";
+      const char* paper_prop = !steps ? "–" : cams == 1 ? "6.6 %" : "7.4 %";
+      const char* paper_ref = !steps ? "–" : cams == 1 ? "19.2 %" : "19.7 %";
       std::printf(
-          "| %s | %d | %.1f %% | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.1f %% | %.0f |\n",
-          name, cams, 100 * P / k, nc / k, r1 / k, r2 / k, r3 / k, r4 / k, ns / k,
-          nc > 0 ? 100 * ns / nc : 0.0, t / k);
+          "| %s | %d | %.1f %% | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f | %.1f %% | %s | "
+          "%.1f %% | %s | %.0f |\n",
+          name, cams, 100 * P / k, np / k, nc / k, r1 / k, r2 / k, r3 / k, r4 / k, ns / k,
+          np > 0 ? 100 * ns / np : 0.0, paper_prop, np > 0 ? 100 * nc / np : 0.0, paper_ref, t / k);
       std::fflush(stdout);
     }
   return 0;
@@ -442,7 +467,7 @@ int cmd_perceive(const Args& a) {
   const Completeness P = completeness(obs.frames, obs_empty.frames, grid);
 
   PerceptionParams pp;
-  pp.candidates.num_samples = a.samples;
+  pp.candidates.num_candidates = a.candidates;
   pp.apply_visibility_filters = !a.reference;
   Rng rng(a.seed, 7);
   const PerceptionResult res = perceive(obs.frames, pp, rng);
@@ -457,9 +482,10 @@ int cmd_perceive(const Args& a) {
       "%.1f ms\n",
       r.cloud_points, r.vcloud_points, r.mapped_cloud, r.mapped_vcloud, 1000 * r.seconds_map);
   std::printf(
-      "step IV:    %d samples, %d framed, %d candidates  %.1f ms (normals %.1f, hand search "
-      "%.1f)\n",
-      r.candidate_stats.samples, r.candidate_stats.frames_estimated, r.candidates,
+      "step IV:    N = %d hand poses (%d samples drawn, %d framed, x %d orientations) -> %d "
+      "collision-free (%.1f %% of N)  %.1f ms (normals %.1f, hand search %.1f)\n",
+      r.poses, r.candidate_stats.samples, r.candidate_stats.frames_estimated,
+      pp.candidates.num_orientations, r.candidates, r.poses ? 100.0 * r.candidates / r.poses : 0.0,
       1000 * r.seconds_candidates, 1000 * r.candidate_stats.seconds_normals,
       1000 * r.candidate_stats.seconds_search);
   if (!a.reference) {
@@ -472,9 +498,9 @@ int cmd_perceive(const Args& a) {
         pp.visibility.min_visibility, f.removed_visibility, 1000 * r.seconds_filters);
   }
   std::printf(
-      "survive to the classifier: %d of %d = %.1f %%   (paper §4.6: 6.6-7.4 %% with the proposed "
-      "method)\n",
-      r.survivors, r.candidates, 100 * r.survive_share());
+      "reach the classifier: %d of N = %d: %.1f %%   (paper §4.6, steps: proposed 6.6 / 7.4 %%, "
+      "reference 19.2 / 19.7 %% with 1 / 2 cameras)\n",
+      r.survivors, r.poses, 100 * r.survive_share());
   std::printf("total steps I-V: %.1f ms\n", 1000 * r.seconds_total);
 
   fs::create_directories(a.out);
@@ -515,7 +541,7 @@ int cmd_training_data(const Args& a) {
   p.first_seed = a.seed >= 100000 ? a.seed : 100000;
   p.rounds = a.rounds;
   p.candidates_per_round = a.per_round;
-  p.samples = a.samples;
+  p.candidates = a.candidates;
   p.physics = !a.geometric_only;
   p.jobs = a.jobs;
   const std::string out = a.out == "out/render" ? "out/training.h5" : a.out;
@@ -550,10 +576,15 @@ int cmd_experiment(Args a) {
   p.first_seed = a.seed == 1 ? 1000 : a.seed;  // 1 is the render default; experiments evaluate
   p.jobs = a.jobs;
   p.skip_background = a.skip_background;
+  p.scorer = a.scorer;
+  p.oracle_k = a.oracle_k;
   p.validate();
   std::vector<bench::StageSpec> stages;
   const std::string scenes = (fs::path(VGRASP_SOURCE_DIR) / "scenes").string();
   const bool hardware = a.backend == "hardware";
+  if (hardware && p.scorer != "onnx")
+    throw Error("--scorer " + p.scorer +
+                ": oracles need simulation ground truth; the hardware backend has none");
 #ifdef VGRASP_HAVE_ROS
   std::unique_ptr<hardware::HardwareConfig> hw;
   if (hardware) {
@@ -597,7 +628,7 @@ int cmd_experiment(Args a) {
   ds.model_path = a.model.empty()
                       ? (fs::path(VGRASP_SOURCE_DIR) / "models/classifier/lenet_15ch.onnx").string()
                       : a.model;
-  ds.params.perception.candidates.num_samples = a.samples;
+  ds.params.perception.candidates.num_candidates = a.candidates;
   if (!a.weights.empty()) {
     const auto v = numbers("--weights", a.weights);
     if (v.size() != 4)

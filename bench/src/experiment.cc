@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "vgrasp/core/atomic_file.h"
+#include "vgrasp/core/classifier.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/random.h"
 #include "vgrasp/core/worker_processes.h"
@@ -47,6 +48,8 @@ void ExperimentParams::validate() const {
   if (trials <= 0 || trials > 1000) throw Error("experiment: trials must be in 1..1000");
   if (max_planning_failures <= 0) throw Error("experiment: max_planning_failures must be >= 1");
   if (jobs <= 0 || jobs > 64) throw Error("experiment: jobs must be in 1..64");
+  check_scorer_name(scorer);
+  if (oracle_k <= 0 || oracle_k > 1000) throw Error("experiment: oracle_k must be in 1..1000");
 }
 
 namespace {
@@ -96,6 +99,8 @@ RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
             {"objects_placed", r.objects_placed()},
             {"completeness", P}};
   if (p.skip_background) head["skip_background"] = true;  // absent: the paper's method
+  head["scorer"] = p.scorer;
+  if (p.scorer == "oracle-physics") head["oracle_k"] = p.oracle_k;
   log.trials.push_back(head.dump());
   int failed_in_row = 0, empty_in_row = 0;
   bool first = true;
@@ -115,16 +120,31 @@ RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
       first = false;
       Rng rng(seed, 1000 + 16 * static_cast<uint64_t>(trial) + static_cast<uint64_t>(detection));
       const auto t0 = clk::now();
-      const Detection d = det.detect(obs.frames, be.kinematics(), be.joints(), rng,
-                                     p.skip_background ? r.background() : nullptr);
+      DetectionContext ctx;
+      ctx.background = p.skip_background ? r.background() : nullptr;
+      std::unique_ptr<GraspScorer> oracle;
+      if (p.scorer != "onnx") {
+        // Ground truth as it is now (objects removed or moved by earlier attempts).
+        oracle = r.oracle(p.scorer, p.oracle_k);
+        if (!oracle)
+          throw Error("experiment: --scorer " + p.scorer + " needs ground truth, which the '" +
+                      be.name() + "' backend does not have");
+        ctx.scorer = oracle.get();
+      }
+      const Detection d = det.detect(obs.frames, be.kinematics(), be.joints(), rng, ctx);
       const double t_detect = std::chrono::duration<double>(clk::now() - t0).count();
+      // Counts per stage, N as the paper counts it (poses; core/candidates.h).
       json rec{{"event", ""},
                {"stage", sj},
                {"round", round},
                {"trial", trial},
                {"detection", detection},
+               {"scorer", d.stages.scorer},
+               {"poses", d.stages.poses},
                {"candidates", d.stages.candidates},
+               {"after_keypoints", d.stages.after_keypoints},
                {"after_filters", d.stages.after_filters},
+               {"scored", d.stages.scored},
                {"classified_good", d.stages.classified_good},
                {"reachable", d.stages.reachable},
                {"lost_at", d.stages.lost_at}};
@@ -166,6 +186,8 @@ RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
         rec["robot_seconds"] = a.execution_seconds;
         if (a.label_physics >= 0) rec["label_physics"] = a.label_physics;
         if (a.label_geometric >= 0) rec["label_geometric"] = a.label_geometric;
+        if (!a.label_physics_outcome.empty())
+          rec["label_physics_outcome"] = a.label_physics_outcome;
         if (a.planning_failure) {
           rec["event"] = "planning failure";
           trial_over = detection + 1 >= p.max_planning_failures;
@@ -218,9 +240,10 @@ class ClassifierDetectors final : public DetectorSource {
  public:
   explicit ClassifierDetectors(const DetectorSetup& s)
       : clf_(s.model_path, 15, 60, 2),
-        vcloud_(DetectorKind::VCloud, s.params, clf_),
-        gpd_(DetectorKind::Gpd, s.params, clf_),
-        heuristic_(DetectorKind::GpdHeuristic, s.params, clf_) {}
+        scorer_(clf_, s.params.perception.gripper),
+        vcloud_(DetectorKind::VCloud, s.params, scorer_),
+        gpd_(DetectorKind::Gpd, s.params, scorer_),
+        heuristic_(DetectorKind::GpdHeuristic, s.params, scorer_) {}
   const GraspDetector& detector(const StageSpec& st) override {
     switch (st.detector) {
       case DetectorKind::VCloud:
@@ -235,6 +258,7 @@ class ClassifierDetectors final : public DetectorSource {
 
  private:
   GraspClassifier clf_;
+  ClassifierScorer scorer_;
   Detector vcloud_, gpd_, heuristic_;
 };
 
@@ -252,11 +276,31 @@ int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams&
   p.validate();
   if (stages.empty()) throw Error("experiment: no stages");
   fs::create_directories(fs::path(out) / "rounds");
-  // Resume: a round whose file exists is done (files are only ever renamed into place complete).
+  // Resume: a round whose file exists is done (files are only ever renamed into place complete) —
+  // unless it was scored otherwise, which would mix two experiments in one table.
   std::vector<std::pair<StageSpec, int>> todo;
   for (const auto& s : stages)
-    for (int k = 0; k < p.rounds; ++k)
-      if (!fs::exists(round_file(out, s, k))) todo.emplace_back(s, k);
+    for (int k = 0; k < p.rounds; ++k) {
+      const std::string f = round_file(out, s, k);
+      if (!fs::exists(f)) {
+        todo.emplace_back(s, k);
+        continue;
+      }
+      std::ifstream in(f);
+      std::string first;
+      std::getline(in, first);
+      std::string was = "onnx";
+      try {
+        const json h = json::parse(first);
+        if (h.value("event", "") == "round") was = h.value("scorer", "onnx");
+      } catch (const std::exception&) {
+        throw input_error(f, "line 1", "not a JSON round record");
+      }
+      if (was != p.scorer)
+        throw input_error(f, "scorer",
+                          "this round was scored by '" + was + "', this run asks for '" + p.scorer +
+                              "'; use another --out folder");
+    }
   const int total = static_cast<int>(stages.size()) * p.rounds;
   const int finished = total - static_cast<int>(todo.size());
   {
@@ -349,9 +393,16 @@ std::vector<StageSummary> summarise(const std::string& trials_path,
           ++s.rounds;
           s.placed += j.at("objects_placed").get<int>();
           s.completeness += j.at("completeness").get<double>();
+          s.oracle_k = std::max(s.oracle_k, j.value("oracle_k", 0));
           continue;
         }
         ++s.detections;
+        {
+          const std::string sc = j.value("scorer", "onnx");
+          if (s.scorer.empty()) s.scorer = sc;
+          if (s.scorer != sc) s.scorer = "mixed";
+        }
+        s.poses += j.value("poses", 0);
         s.candidates += j.at("candidates").get<int>();
         s.after_filters += j.at("after_filters").get<int>();
         if (ev == "attempt") {
@@ -432,6 +483,22 @@ std::string fmt(const char* f, double v) {
 
 std::string table2_markdown(const std::vector<StageSummary>& v) {
   std::ostringstream o;
+  {
+    std::string scorers;
+    bool old_counting = false;
+    for (const auto& s : v) {
+      const std::string sc = (s.scorer.empty() ? std::string("onnx") : s.scorer) +
+                             (s.oracle_k > 0 ? " (K = " + std::to_string(s.oracle_k) + ")" : "");
+      if (scorers.find(sc) == std::string::npos) scorers += (scorers.empty() ? "" : ", ") + sc;
+      old_counting |= s.detections > 0 && s.poses == 0;
+    }
+    o << "Step VI scorer: " << (scorers.empty() ? "onnx" : scorers) << ". "
+      << (old_counting ? "Reach classifier: share of the collision-free hands (this log predates "
+                         "counting N as hand poses)."
+                       : "Reach classifier: share of N, the hand poses evaluated in step IV "
+                         "(paper §4.6).")
+      << "\n\n";
+  }
   o << "| background | cameras | method | rounds | avg completeness | trials | attempts | removed "
        "| "
        "success rate | objects removed | avg calculation time (s) | reach classifier | planning "

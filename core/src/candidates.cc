@@ -72,9 +72,11 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
                                                 const GripperGeometry& g, const CandidateParams& p,
                                                 Rng& rng, CandidateStats* stats,
                                                 std::vector<Eigen::Vector3f>* normals_out) {
-  if (p.num_samples <= 0) throw Error("candidates: num_samples must be positive");
   if (p.num_orientations <= 0 || p.num_finger_placements <= 0)
     throw Error("candidates: num_orientations and num_finger_placements must be positive");
+  if (p.samples() <= 0)
+    throw Error("candidates: num_candidates (N, hand poses) must be at least num_orientations (" +
+                std::to_string(p.num_orientations) + "), got " + std::to_string(p.num_candidates));
   CandidateStats st;
   std::vector<GraspCandidate> out;
   if (cloud.size() == 0) {
@@ -85,18 +87,13 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
   const auto& P = cloud.points;
   const PointGrid grid(P, map.workspace(), std::max(p.nn_radius, p.normals_radius));
 
-  // Samples: uniform without replacement among points above the table plane.
+  // Points a sample may be drawn from: above the table plane, off the background.
   std::vector<uint32_t> eligible;
   for (uint32_t i = 0; i < P.size(); ++i)
     if (P[i].z() > p.min_sample_height && !(p.background && p.background->near(P[i])))
       eligible.push_back(i);
-  const int n = std::min<int>(p.num_samples, static_cast<int>(eligible.size()));
-  for (int i = 0; i < n; ++i) std::swap(eligible[i], eligible[i + rng.below(eligible.size() - i)]);
-  eligible.resize(static_cast<size_t>(n));
-  st.samples = n;
 
-  // Normals for every point: with N = 2000 samples nearly every point lies within a hand's reach
-  // of one, and marking the few that do not costs more than their normals.
+  // Normals for every point (the grasp images use them too).
   const double half_ap = g.max_aperture / 2;
   const double reach =
       std::hypot(g.depth + p.palm_thickness + g.init_bite, half_ap + g.finger_width) + 0.005;
@@ -133,11 +130,20 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
   });
   const auto t1 = clk::now();
 
-  // Hand search per sample.
-  std::vector<std::vector<GraspCandidate>> per_sample(static_cast<size_t>(n));
-  std::vector<uint8_t> framed(static_cast<size_t>(n), 0);
-  parallel_for(n, p.threads, [&](int si) {
-    const Eigen::Vector3f s = P[eligible[si]];
+  // Samples: uniform without replacement, drawn one at a time until N / orientations of them have
+  // a usable Darboux frame (the normal and curvature axis from the normals within nn_radius), so
+  // that exactly N hand poses are evaluated.
+  struct Sample {
+    uint32_t point;
+    Eigen::Vector3d normal, axis;
+  };
+  std::vector<Sample> samples;
+  const int want = p.samples();
+  samples.reserve(static_cast<size_t>(want));
+  for (size_t i = 0; i < eligible.size() && static_cast<int>(samples.size()) < want; ++i) {
+    std::swap(eligible[i], eligible[i + rng.below(eligible.size() - i)]);
+    ++st.samples;
+    const Eigen::Vector3f s = P[eligible[i]];
     Eigen::Matrix3f M = Eigen::Matrix3f::Zero();
     Eigen::Vector3f nsum = Eigen::Vector3f::Zero();
     int cnt = 0;
@@ -147,15 +153,22 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
       nsum += normal[j];
       ++cnt;
     });
-    if (cnt < 3) return;
+    if (cnt < 3) continue;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
     es.computeDirect(M);
     Eigen::Vector3d nrm = es.eigenvectors().col(2).cast<double>();  // largest: the normal
     if (nrm.dot(nsum.cast<double>()) < 0) nrm = -nrm;
-    const Eigen::Vector3d axis =
-        es.eigenvectors().col(0).cast<double>();  // smallest: curvature axis
+    // Smallest: the curvature axis.
+    samples.push_back({eligible[i], nrm, es.eigenvectors().col(0).cast<double>()});
+  }
+  const int n = static_cast<int>(samples.size());
+
+  // Hand search per sample.
+  std::vector<std::vector<GraspCandidate>> per_sample(static_cast<size_t>(n));
+  parallel_for(n, p.threads, [&](int si) {
+    const Eigen::Vector3f s = P[samples[si].point];
+    const Eigen::Vector3d nrm = samples[si].normal, axis = samples[si].axis;
     const Eigen::Vector3d binormal = axis.cross(nrm).normalized();
-    framed[si] = 1;
     // Points of the slab |(q - s) . axis| <= height / 2 within reach, in (-normal, binormal, axis).
     std::vector<Eigen::Vector3f> local;
     std::vector<uint32_t> local_index;
@@ -246,8 +259,9 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
     }
   });
   for (auto& v : per_sample) out.insert(out.end(), v.begin(), v.end());
-  st.frames_estimated = static_cast<int>(std::count(framed.begin(), framed.end(), 1));
-  st.hands_evaluated = st.frames_estimated * p.num_orientations;
+  st.frames_estimated = n;
+  st.hands_evaluated = n * p.num_orientations;
+  st.collision_free = static_cast<int>(out.size());
   st.seconds_normals = std::chrono::duration<double>(t1 - t0).count();
   st.seconds_search = std::chrono::duration<double>(clk::now() - t1).count();
   if (stats) *stats = st;

@@ -7,7 +7,6 @@
 #include <thread>
 
 #include "vgrasp/core/error.h"
-#include "vgrasp/core/grasp_image.h"
 
 namespace vgrasp {
 
@@ -41,27 +40,36 @@ void DetectorParams::validate() const {
   if (!(pregrasp >= 0 && pregrasp < 0.5)) throw Error("detector: pregrasp must be in [0, 0.5) m");
   if (!(joint_limit_margin >= 0 && joint_limit_margin < 1))
     throw Error("detector: joint_limit_margin must be in [0, 1) rad");
-  if (batch <= 0) throw Error("detector: batch must be positive");
 }
 
-Detector::Detector(DetectorKind kind, const DetectorParams& p, const GraspClassifier& classifier)
-    : kind_(kind), p_(p), clf_(classifier) {
+Detector::Detector(DetectorKind kind, const DetectorParams& p, const GraspScorer& scorer)
+    : kind_(kind), p_(p), scorer_(scorer) {
   p_.perception.apply_visibility_filters = kind == DetectorKind::VCloud;
   p_.validate();
 }
 
 Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& kin,
                            const JointVector& current, Rng& rng,
-                           const BackgroundModel* background) const {
+                           const DetectionContext& ctx) const {
   const auto t0 = clk::now();
+  const GraspScorer& scorer = ctx.scorer ? *ctx.scorer : scorer_;
   Detection out;
   DetectionStages& st = out.stages;
+  st.scorer = scorer.name();
   PerceptionParams pp = p_.perception;
-  pp.candidates.background = background;
+  pp.candidates.background = ctx.background;
   PerceptionResult res = perceive(frames, pp, rng);
   out.perception = res.report;
   st.seconds_perception = since(t0);
+  st.poses = res.report.poses;
   st.candidates = static_cast<int>(res.candidates.size());
+  {
+    const FilterReport& f = res.report.filters;
+    st.after_keypoints =
+        pp.apply_visibility_filters
+            ? f.input - f.removed_palm_not_visible - f.removed_palm_too_close - f.removed_finger
+            : st.candidates;
+  }
   st.after_filters = static_cast<int>(res.survivors.size());
   auto finish = [&](const char* lost) {
     st.lost_at = lost;
@@ -71,42 +79,10 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
   if (res.candidates.empty()) return finish("candidates");
   if (res.survivors.empty()) return finish("visibility filters");
 
-  // Step VI: grasp images and the classifier; keep scores > 0 (paper §2.1 VI).
-  auto t = clk::now();
   const GripperGeometry& g = p_.perception.gripper;
-  const GraspImageMaker maker(res.mapped_cloud, res.normals, *res.map, g, {});
-  std::vector<GraspImage> images(res.survivors.size());
-  {
-    // Images are independent: split them over the pipeline's threads.
-    const int nt = std::max(1, std::min<int>(p_.threads, static_cast<int>(images.size() / 16 + 1)));
-    std::vector<std::thread> pool;
-    for (int t = 0; t < nt; ++t)
-      pool.emplace_back([&, t] {
-        for (size_t i = static_cast<size_t>(t); i < images.size(); i += static_cast<size_t>(nt))
-          images[i] = maker.make(res.survivors[i]);
-      });
-    for (auto& th : pool) th.join();
-  }
-  st.seconds_images = since(t);
-  t = clk::now();
-  const std::vector<float> scores = clf_.score(images, p_.batch);
-  st.seconds_classifier = since(t);
-  std::vector<GraspCandidate> good;
-  for (size_t i = 0; i < res.survivors.size(); ++i)
-    if (scores[i] > 0.f) {
-      good.push_back(res.survivors[i]);
-      good.back().score = scores[i];
-    }
-  st.classified_good = static_cast<int>(good.size());
-  if (good.empty()) {
-    st.seconds_total = since(t0);
-    return finish("classifier");
-  }
-
-  // Step VII: feasibility (fingertips above the table, IK of grasp and pre-grasp away from the
-  // joint limits), then the detector's ranking.
-  t = clk::now();
   const JointVector lo = kin.lower(), hi = kin.upper();
+  // Step VII's feasibility: fingertips above the table, IK of grasp and pre-grasp away from the
+  // joint limits.
   auto feasible = [&](const GraspCandidate& c) -> std::optional<GraspIk> {
     for (double side : {-0.5, 0.5}) {
       const Eigen::Vector3d tip =
@@ -125,6 +101,34 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     if (!line_ik(kin, ik->T_world_hand, Eigen::Vector3d(0, 0, p_.lift), ik->q)) return std::nullopt;
     return ik;
   };
+  // The detector's ranking values of reachable candidates (eq. 2 for vcloud, the thesis heuristic,
+  // or the score alone for gpd); higher is better.
+  auto rank = [&](const std::vector<GraspCandidate>& c, const std::vector<GraspIk>& iks,
+                  std::vector<CostTerms>& terms) {
+    terms.assign(c.size(), CostTerms{});
+    std::vector<double> value(c.size());
+    if (kind_ == DetectorKind::VCloud) {
+      for (size_t i = 0; i < c.size(); ++i) {
+        const Eigen::Vector3d approach = iks[i].T_world_hand.linear().col(0);
+        terms[i] = {c[i].visibility, c[i].score,
+                    directional_manipulability(kin.jacobian(iks[i].q), approach),
+                    arm_config_similarity(iks[i].q, current)};
+      }
+      value = cost_function(terms, p_.weights);
+    } else if (kind_ == DetectorKind::GpdHeuristic) {
+      std::vector<HeuristicTerms> h(c.size());
+      for (size_t i = 0; i < c.size(); ++i)
+        h[i] = {c[i].centre(g).z(), iks[i].T_world_hand.linear()(2, 0), c[i].width,
+                joint_distance(iks[i].q, current)};
+      value = thesis_heuristic(h, p_.heuristic);
+    } else {
+      for (size_t i = 0; i < c.size(); ++i) {
+        value[i] = c[i].score;
+        terms[i] = {c[i].visibility, c[i].score, 0, 0};
+      }
+    }
+    return value;
+  };
   auto select = [&](const GraspCandidate& c, const GraspIk& ik, double value, CostTerms terms) {
     SelectedGrasp s;
     s.candidate = c;
@@ -134,7 +138,78 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     s.terms = terms;
     out.best = s;
   };
+  auto note_scoring = [&](const ScorerStats& ss, double seconds) {
+    st.scored = ss.scored;
+    st.seconds_images = ss.seconds_images;
+    st.seconds_classifier = ss.seconds_images > 0 ? ss.seconds_scoring : seconds;
+  };
 
+  if (scorer.max_positives() > 0) {
+    // A costly scorer (the physics oracle): reachability first, then the survivors are scored in
+    // the detector's ranking without its score term, until the scorer has K positives; the
+    // ranking then chooses among those.
+    auto t = clk::now();
+    std::vector<GraspCandidate> ok;
+    std::vector<GraspIk> iks;
+    for (const auto& c : res.survivors)
+      if (const auto ik = feasible(c)) {
+        ok.push_back(c);
+        ok.back().score = 1.f;  // the score term is left out of the first ranking
+        iks.push_back(*ik);
+      }
+    st.reachable = static_cast<int>(ok.size());
+    if (ok.empty()) {
+      st.seconds_selection = since(t);
+      return finish("reachability");
+    }
+    std::vector<CostTerms> terms;
+    const std::vector<double> v0 = rank(ok, iks, terms);
+    std::vector<size_t> order(ok.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return v0[a] > v0[b]; });
+    std::vector<GraspCandidate> ranked;
+    ranked.reserve(ok.size());
+    for (size_t i : order) ranked.push_back(ok[i]);
+    st.seconds_selection = since(t);
+    t = clk::now();
+    ScorerStats ss;
+    const std::vector<float> scores = scorer.score(ranked, res, &ss);
+    note_scoring(ss, since(t));
+    t = clk::now();
+    std::vector<GraspCandidate> good;
+    std::vector<GraspIk> good_iks;
+    for (size_t k = 0; k < ranked.size(); ++k)
+      if (scores[k] > 0.f) {
+        good.push_back(ranked[k]);
+        good.back().score = scores[k];
+        good_iks.push_back(iks[order[k]]);
+      }
+    st.classified_good = static_cast<int>(good.size());
+    if (good.empty()) return finish("classifier");
+    const std::vector<double> v = rank(good, good_iks, terms);
+    // Ties (all gpd scores equal) keep the ranking's order: the first maximum.
+    const size_t b = static_cast<size_t>(std::max_element(v.begin(), v.end()) - v.begin());
+    select(good[b], good_iks[b], v[b], terms[b]);
+    st.seconds_selection += since(t);
+    return finish("");
+  }
+
+  // Step VI: score every survivor; keep scores > 0 (paper §2.1 VI).
+  auto t = clk::now();
+  ScorerStats ss;
+  const std::vector<float> scores = scorer.score(res.survivors, res, &ss);
+  note_scoring(ss, since(t));
+  std::vector<GraspCandidate> good;
+  for (size_t i = 0; i < res.survivors.size(); ++i)
+    if (scores[i] > 0.f) {
+      good.push_back(res.survivors[i]);
+      good.back().score = scores[i];
+    }
+  st.classified_good = static_cast<int>(good.size());
+  if (good.empty()) return finish("classifier");
+
+  // Step VII: feasibility, then the detector's ranking.
+  t = clk::now();
   if (kind_ == DetectorKind::Gpd) {
     // The reference method: the best classifier score that the arm can reach.
     std::vector<size_t> order(good.size());
@@ -158,23 +233,8 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
       }
     st.reachable = static_cast<int>(ok.size());
     if (!ok.empty()) {
-      std::vector<double> value;
-      std::vector<CostTerms> terms(ok.size());
-      if (kind_ == DetectorKind::VCloud) {
-        for (size_t i = 0; i < ok.size(); ++i) {
-          const Eigen::Vector3d approach = iks[i].T_world_hand.linear().col(0);
-          terms[i] = {ok[i].visibility, ok[i].score,
-                      directional_manipulability(kin.jacobian(iks[i].q), approach),
-                      arm_config_similarity(iks[i].q, current)};
-        }
-        value = cost_function(terms, p_.weights);
-      } else {
-        std::vector<HeuristicTerms> h(ok.size());
-        for (size_t i = 0; i < ok.size(); ++i)
-          h[i] = {ok[i].centre(g).z(), iks[i].T_world_hand.linear()(2, 0), ok[i].width,
-                  joint_distance(iks[i].q, current)};
-        value = thesis_heuristic(h, p_.heuristic);
-      }
+      std::vector<CostTerms> terms;
+      const std::vector<double> value = rank(ok, iks, terms);
       const size_t b =
           static_cast<size_t>(std::max_element(value.begin(), value.end()) - value.begin());
       select(ok[b], iks[b], value[b], terms[b]);

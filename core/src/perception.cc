@@ -16,8 +16,10 @@ void PerceptionParams::validate() const {
     throw Error("perception: workspace must be a finite box with min < max");
   if (std::abs(map.resolution - vcloud.r) > 1e-12)
     throw Error("perception: map resolution must equal the v-cloud resolution r (step III)");
-  if (candidates.num_samples <= 0)
-    throw Error("perception: candidates.num_samples must be positive");
+  if (candidates.num_orientations <= 0 || candidates.samples() <= 0)
+    throw Error(
+        "perception: candidates.num_candidates (N, hand poses) must be at least "
+        "num_orientations");
   if (!(gripper.max_aperture > 0 && gripper.depth > 0 && gripper.height > 0 &&
         gripper.finger_width > 0))
     throw Error("perception: gripper dimensions must be positive");
@@ -44,21 +46,8 @@ PerceptionResult perceive(const std::vector<Frame>& frames, const PerceptionPara
   const auto t1 = clk::now();
   res.candidates = generate_candidates(res.mapped_cloud, *res.map, views, p.gripper, p.candidates,
                                        rng, &rep.candidate_stats, &res.normals);
-  if (p.candidates.max_candidates > 0 &&
-      res.candidates.size() > static_cast<size_t>(p.candidates.max_candidates)) {
-    // N candidates as the paper counts them: a uniform subset, in generation order.
-    std::vector<size_t> idx(res.candidates.size());
-    for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-    const size_t keep = static_cast<size_t>(p.candidates.max_candidates);
-    for (size_t i = 0; i < keep; ++i) std::swap(idx[i], idx[i + rng.below(idx.size() - i)]);
-    idx.resize(keep);
-    std::sort(idx.begin(), idx.end());
-    std::vector<GraspCandidate> kept;
-    kept.reserve(keep);
-    for (size_t i : idx) kept.push_back(res.candidates[i]);
-    res.candidates.swap(kept);
-  }
   rep.candidates = static_cast<int>(res.candidates.size());
+  rep.poses = rep.candidate_stats.hands_evaluated;
   const auto t2 = clk::now();
   if (p.apply_visibility_filters)
     res.survivors = filter_by_visibility(res.candidates, *res.map, p.gripper, p.visibility,

@@ -12,7 +12,7 @@ using State = OccupancyMap::State;
 
 KeyPoints key_points(const GraspCandidate& c, const GripperGeometry& g) {
   const double y = g.max_aperture / 2 + g.finger_width / 2;
-  return {c.T_world_hand * Eigen::Vector3d(0, 0, 0),
+  return {c.T_world_hand * Eigen::Vector3d(g.palm_x(), 0, 0),
           c.T_world_hand * Eigen::Vector3d(g.depth / 2, -y, 0),
           c.T_world_hand * Eigen::Vector3d(g.depth / 2, y, 0)};
 }

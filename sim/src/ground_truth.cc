@@ -162,7 +162,7 @@ bool geometric_label(const GraspCandidate& c, const SurfaceSamples& truth, const
     if (q.y() <= h.y_min + p.band && truth.normals[i].dot(-y) > cos_cone) ++left[id];
     if (q.y() >= h.y_max - p.band && truth.normals[i].dot(y) > cos_cone) ++right[id];
   }
-  for (int id = 0; id < 64; ++id)
+  for (int id = 1; id < 64; ++id)
     if (left[id] >= p.min_points && right[id] >= p.min_points) return true;
   return false;
 }

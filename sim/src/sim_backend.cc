@@ -39,6 +39,7 @@ JointVector SimBackend::joints() const { return arm_joints(*world_); }
 
 bench::AttemptResult SimBackend::execute(const SelectedGrasp& grasp) {
   int label_phys = -1, label_geo = -1;
+  std::string label_outcome;
   if (diagnose_) {
     const ObjectPool pool = load_pool(world_->config().pool_file);
     SurfaceSamples truth;
@@ -49,10 +50,13 @@ bench::AttemptResult SimBackend::execute(const SelectedGrasp& grasp) {
     WorldOptions ho;
     ho.free_hand = true;
     ho.settle = false;
+    for (const auto& o : world_->objects()) ho.object_names.push_back(o.name);
     World hand(world_->config(), pool, world_->seed(), ho);
     for (size_t i = 0; i < world_->objects().size(); ++i)
       hand.set_object_pose(hand.objects()[i], world_->object_pose(world_->objects()[i]));
-    label_phys = physics_label(hand, grasp.candidate, gripper_).success;
+    const PhysicsLabel l = physics_label(hand, grasp.candidate, gripper_);
+    label_phys = l.success;
+    label_outcome = l.outcome;
   }
   last_ = execute_grasp(*world_, grasp.candidate.T_world_hand, gripper_,
                         world_->seed() * 1000 + attempts_++, exec_);
@@ -64,6 +68,7 @@ bench::AttemptResult SimBackend::execute(const SelectedGrasp& grasp) {
   r.execution_seconds = last_.sim_time;
   r.label_physics = label_phys;
   r.label_geometric = label_geo;
+  r.label_physics_outcome = label_outcome;
   return r;
 }
 

@@ -6,6 +6,7 @@
 #include "vgrasp/core/completeness.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/perception.h"
+#include "vgrasp/sim/oracle_scorer.h"
 #include "vgrasp/sim/sim_backend.h"
 #include "vgrasp/sim/world.h"
 
@@ -47,6 +48,9 @@ class SimRound final : public bench::Round {
     grid.volume = Workspace{{-cfg_.field.x() / 2, -cfg_.field.y() / 2, 0.0},
                             {cfg_.field.x() / 2, cfg_.field.y() / 2, o_.completeness_height}};
     return vgrasp::completeness(obs.frames, empty_field().frames, grid).p;
+  }
+  std::unique_ptr<GraspScorer> oracle(const std::string& name, int k) override {
+    return make_oracle(name, world_, pool_, GripperGeometry{}, k);
   }
   const BackgroundModel* background() override {
     if (!background_)

@@ -108,7 +108,7 @@ void generate_rounds(const TrainingDataParams& p, int r0, int r1, Examples& ex, 
     SimBackend backend(world, egl);
     const auto obs = backend.observe();
     PerceptionParams pp;
-    pp.candidates.num_samples = p.samples;
+    pp.candidates.num_candidates = p.candidates;
     pp.apply_visibility_filters = false;
     Rng rng(seed, 11);
     const PerceptionResult res = perceive(obs.frames, pp, rng);

@@ -73,8 +73,10 @@ class ScriptedDetector final : public GraspDetector {
  public:
   explicit ScriptedDetector(Script* s) : s_(s) {}
   Detection detect(const std::vector<Frame>&, const Kinematics&, const JointVector&, Rng&,
-                   const BackgroundModel*) const override {
+                   const DetectionContext& ctx) const override {
     Detection d;
+    d.stages.scorer = ctx.scorer ? ctx.scorer->name() : "scripted";
+    d.stages.poses = 200;
     d.stages.candidates = 100;
     d.stages.after_filters = 10;
     const char c = s_->pop();
@@ -168,7 +170,9 @@ TEST(Protocol, RunRoundCountsTrialsAttemptsAndPlanningFailuresAsThePaperDoes) {
   EXPECT_DOUBLE_EQ(sum[0].success_rate(), 2.0 / 3.0);
   EXPECT_DOUBLE_EQ(sum[0].removed_share(), 0.2);
   EXPECT_DOUBLE_EQ(sum[0].completeness, 0.5);
-  EXPECT_DOUBLE_EQ(sum[0].classifier_share(), 0.1);
+  // Paper §4.6: the share fed to the classifier is over N (200 poses), not the 100 hands.
+  EXPECT_DOUBLE_EQ(sum[0].classifier_share(), 0.05);
+  EXPECT_EQ(sum[0].poses, 8 * 200);
   // Every line of the log is one detection (plus the round line); nothing more was consumed.
   EXPECT_EQ(log.trials.size(), 9u);
   EXPECT_EQ(s.next, 8u);
@@ -242,6 +246,20 @@ TEST(Protocol, TheLogIsTheSameForAnyJobCountAndAfterAResume) {
   EXPECT_EQ(run_experiment(stages, p, dets, rounds, two.string()), 1);
   EXPECT_EQ(log1, read(two / "trials.jsonl"));
   EXPECT_EQ(run_experiment(stages, p, dets, rounds, two.string()), 0);
+  // The same folder asked for under another scorer: refused, naming the round file and the field,
+  // rather than mixing two experiments in one table.
+  {
+    ExperimentParams q = p;
+    q.scorer = "oracle-physics";
+    try {
+      run_experiment(stages, q, dets, rounds, two.string());
+      ADD_FAILURE() << "a differently scored folder was reused";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("steps-1cam-vcloud_r0.jsonl"), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("scorer"), std::string::npos) << e.what();
+    }
+  }
   // The table recomputed from the log: by hand, per stage, 4 rounds of "SSFN", "PSNS", "FFFF",
   // "SNSN": attempts 3 + 2 + 4 + 2 = 11, removed 2 + 2 + 0 + 2 = 6, trials 4 + 4 + 4 + 4 = 16
   // ("PSNS" has 5 detections: the planning failure is not a trial).
@@ -258,6 +276,23 @@ TEST(Protocol, TheLogIsTheSameForAnyJobCountAndAfterAResume) {
   EXPECT_NE(md.find("| steps | 1 | vcloud | 4 | 50.0 % | 16 | 11 | 6 | 54.5 % | 15.0 % |"),
             std::string::npos)
       << md;
+}
+
+TEST(Protocol, AnOracleScorerOnABackendWithoutGroundTruthIsOneClearError) {
+  Script s{"S", 0};
+  ScriptedRound r(&s);
+  const ScriptedDetector d(&s);
+  ExperimentParams p;
+  p.scorer = "oracle-geometric";
+  try {
+    run_round({"steps", 1, DetectorKind::VCloud}, 0, 1000, r, d, p);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ground truth"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("scripted"), std::string::npos) << e.what();
+  }
+  p.scorer = "perfect";
+  EXPECT_THROW(p.validate(), Error);
 }
 
 TEST(Protocol, AMalformedTrialLogNamesTheFileAndLine) {

@@ -52,11 +52,12 @@ TEST(HandCheck, FingersPalmAndClosingRegionByHand) {
 TEST(Candidates, OnAKnownBoxTheyAreAntipodalAndCollisionFree) {
   Scene s({kBox}, {synthetic::rig_camera(0), synthetic::rig_camera(1)});
   CandidateParams p;
-  p.num_samples = 300;
+  p.num_candidates = 2400;  // 300 samples x 8 orientations
   Rng rng(5);
   CandidateStats st;
   const auto cands = generate_candidates(s.cloud, *s.map, s.views, s.g, p, rng, &st);
-  EXPECT_EQ(st.samples, 300);
+  EXPECT_EQ(st.frames_estimated, 300);
+  EXPECT_EQ(st.hands_evaluated, 2400);
   ASSERT_GT(cands.size(), 20u);
   int on_box = 0, antipodal = 0, aligned = 0;
   for (const auto& c : cands) {
@@ -92,7 +93,7 @@ TEST(Candidates, OnAKnownBoxTheyAreAntipodalAndCollisionFree) {
 TEST(Candidates, SameSeedSameCandidatesWhateverTheThreads) {
   Scene s({kBox}, {synthetic::rig_camera(0)});
   CandidateParams p1, p2;
-  p1.num_samples = p2.num_samples = 200;
+  p1.num_candidates = p2.num_candidates = 1600;
   p1.threads = 1;
   p2.threads = 2;
   Rng a(9), b(9);
@@ -171,7 +172,7 @@ TEST(VisibilityFilter, GraspImagesShowTheObjectBetweenTheFingers) {
 TEST(GraspImage, AKnownBoxAtAKnownPoseGivesTheExpectedPattern) {
   Scene s({kBox}, {synthetic::rig_camera(0), synthetic::rig_camera(1)});
   CandidateParams p;
-  p.num_samples = 50;
+  p.num_candidates = 400;
   Rng rng(1);
   std::vector<Eigen::Vector3f> normals;
   generate_candidates(s.cloud, *s.map, s.views, s.g, p, rng, nullptr, &normals);
@@ -242,7 +243,7 @@ TEST(GraspImage, AKnownBoxAtAKnownPoseGivesTheExpectedPattern) {
 TEST(GraspImage, MirroringTheHandAcrossItsClosingDirectionMirrorsTheImage) {
   Scene s({kBox}, {synthetic::rig_camera(0)});
   CandidateParams p;
-  p.num_samples = 50;
+  p.num_candidates = 400;
   Rng rng(1);
   std::vector<Eigen::Vector3f> normals;
   generate_candidates(s.cloud, *s.map, s.views, s.g, p, rng, nullptr, &normals);

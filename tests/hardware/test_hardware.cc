@@ -177,7 +177,7 @@ std::optional<SelectedGrasp> pick_grasp(hardware::HardwareBackend& be) {
   for (int k = 0; k < 3 && !best; ++k) {
     Rng rng(kSeed, 77 + k);
     best = dets->detector({"steps", 1, DetectorKind::VCloud})
-               .detect(be.observe().frames, be.kinematics(), be.joints(), rng)
+               .detect(be.observe().frames, be.kinematics(), be.joints(), rng, {})
                .best;
   }
   return best;

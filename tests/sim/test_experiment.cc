@@ -29,7 +29,7 @@ std::string read(const fs::path& p) {
 TEST(Experiment, SameSeedsAndConfigGiveTheSameTrialLogByteForByte) {
   bench::DetectorSetup ds;
   ds.model_path = kRoot + "/models/classifier/lenet_15ch.onnx";
-  ds.params.perception.candidates.num_samples = 400;  // small, to keep the test short
+  ds.params.perception.candidates.num_candidates = 800;  // small, to keep the test short
   sim::SimRoundOptions so;
   so.scenes_dir = kRoot + "/scenes";
   bench::ExperimentParams p;

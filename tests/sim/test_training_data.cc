@@ -36,7 +36,7 @@ TEST(TrainingData, ATinyRunWritesImagesAndBothLabelsToHdf5) {
   p.scene_files = {std::string(VGRASP_SOURCE_DIR) + "/scenes/tabletop.yaml"};
   p.rounds = 2;  // one with one camera, one with two
   p.candidates_per_round = 6;
-  p.samples = 300;
+  p.candidates = 2400;  // 300 samples x 8 orientations
   p.progress = false;
   const auto path = (std::filesystem::temp_directory_path() / "vgrasp_training_test.h5").string();
   const TrainingDataStats st = generate_training_data(p, path);

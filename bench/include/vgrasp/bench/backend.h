@@ -40,6 +40,7 @@ struct AttemptResult {
   // (simulation with diagnosis on): 1 / 0 for the free-hand physics label and GPD's geometric
   // label (sim/physics_label.h, sim/ground_truth.h); -1 when not known. Never seen by a detector.
   int label_physics = -1, label_geometric = -1;
+  std::string label_physics_outcome;  // the free hand's outcome ("lifted", "dropped", ...)
 };
 
 class Backend {

@@ -50,6 +50,10 @@ struct ExperimentParams {
   // Step IV skips samples on the background (Round::background(); core/background.h). Not the
   // paper's method: an extension, recorded in the round record, off by default.
   bool skip_background = false;
+  // Step VI: "onnx" (the detector's own classifier) or an oracle from the round's ground truth,
+  // rebuilt at every detection (Round::oracle; core/grasp_scorer.h). Recorded in every record.
+  std::string scorer = "onnx";
+  int oracle_k = 1;  // oracle-physics: candidates labelled in the detector's ranking until K pass
   void validate() const;
 };
 
@@ -65,6 +69,11 @@ class Round {
   // The empty field as a background model, for ExperimentParams::skip_background; nullptr when
   // the round cannot tell.
   virtual const BackgroundModel* background() { return nullptr; }
+  // An oracle scorer ("oracle-geometric", "oracle-physics") from the round's ground truth as it
+  // is now; nullptr when the backend has no ground truth (hardware).
+  virtual std::unique_ptr<GraspScorer> oracle(const std::string& /*name*/, int /*k*/) {
+    return nullptr;
+  }
 };
 
 // Makes the rounds of one process (an EGL context, a loaded pool, ...). Called once per worker
@@ -118,9 +127,18 @@ struct StageSummary {
   // With --diagnose: attempts labelled, and how the free-hand physics label and the geometric
   // label judged the grasps that failed under the arm.
   int diagnosed = 0, failed_free_hand_ok = 0, failed_geometric_ok = 0, succeeded_free_hand_ok = 0;
+  // N as the paper counts it (hand poses, candidates.h), summed; 0 in logs written before that
+  // counting, whose share is then over the collision-free hands.
+  long poses = 0;
+  std::string scorer;  // "onnx" in logs that predate scorers; "mixed" if records disagree
+  int oracle_k = 0;    // oracle-physics' K (0: not that scorer)
   double success_rate() const { return attempts ? double(removed) / attempts : 0; }
   double removed_share() const { return placed ? double(removed) / placed : 0; }
-  double classifier_share() const { return candidates ? double(after_filters) / candidates : 0; }
+  // Paper §4.6: the share of the N candidates that is fed to the classifier.
+  double classifier_share() const {
+    const long n = poses > 0 ? poses : candidates;
+    return n ? double(after_filters) / n : 0;
+  }
 };
 // Reads trials.jsonl (and timings.jsonl if present); throws naming the file and line if malformed.
 std::vector<StageSummary> summarise(const std::string& trials_jsonl,

@@ -1,8 +1,15 @@
-// Paper step IV (Fig. 3, §2.1) with GPD's method (ten Pas et al.; thesis §3.1.2): N points of the
+// Paper step IV (Fig. 3, §2.1) with GPD's method (ten Pas et al.; thesis §3.1.2): points of the
 // mapped cloud are sampled uniformly at random; each gets a local Darboux frame (surface normal and
 // principal curvature axis, from the normals around it); hands are searched by turning the approach
 // about the curvature axis and sliding the hand sideways and forward; a hand is a candidate when
 // its fingers and palm hit no point and at least `min_closing_points` lie between the fingers.
+//
+// Counting (paper §4.1, §4.6): N, "the number of grasp candidates", is the number of hand poses
+// evaluated — samples x orientations, before the collision and closing-region tests. The paper's
+// own arithmetic says so: its reference (GPD, which classifies every collision-free hand) "feeds
+// 19.2 % of the total candidates, 384.4 grasps out of the total of 2000", and GPD's tutorial run
+// keeps 757 collision-free hands of 4000 poses (18.9 %). So N = 2000 with 8 orientations is 250
+// samples, and the collision-free hands that come out are typically ~20 % of N.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -36,10 +43,12 @@ struct GraspCandidate {
 };
 
 struct CandidateParams {
-  int num_samples = 2000;  // cloud points sampled (GPD's num_samples); each gives ~1.5 hands
-  // paper §4.1: "we set the number of grasp candidates (N) equal to 2,000". perceive() keeps a
-  // uniform random subset of this many hands when the samples give more (0: keep all).
-  int max_candidates = 2000;
+  // paper §4.1: "we set the number of grasp candidates (N) equal to 2,000" — hand poses evaluated
+  // (see the file comment). Samples = N / num_orientations; samples are drawn until that many have
+  // a usable local frame, so exactly samples x orientations poses are evaluated whenever the cloud
+  // has enough points. Every collision-free hand is kept.
+  int num_candidates = 2000;
+  int samples() const { return num_orientations > 0 ? num_candidates / num_orientations : 0; }
   double nn_radius = 0.01;           // m, normals averaged for the Darboux frame (GPD nn_radius)
   double normals_radius = 0.01;      // m, PCA neighbourhood of each normal
   int num_orientations = 8;          // GPD: -90°..67.5° about the curvature axis in 22.5° steps
@@ -60,9 +69,10 @@ struct CandidateParams {
 };
 
 struct CandidateStats {
-  int samples = 0;
+  int samples = 0;           // points drawn (including those with no usable frame)
   int frames_estimated = 0;  // samples with a usable Darboux frame
-  int hands_evaluated = 0;   // sample x orientation
+  int hands_evaluated = 0;   // framed samples x orientations: N as the paper counts it
+  int collision_free = 0;    // hands that passed the collision and closing-region tests
   double seconds_normals = 0, seconds_search = 0;
 };
 

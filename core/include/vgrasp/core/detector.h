@@ -5,14 +5,15 @@
 //   gpd-heuristic  the thesis's selection (seed 001 §3.1.6): reachable good grasps ranked by the
 //                  product of four heuristic terms.
 // Each reports per-stage timings and candidate counts, and where the last candidate was lost.
+// Step VI is a GraspScorer (grasp_scorer.h): the ONNX LeNet, or an oracle an experiment hands in.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "vgrasp/core/classifier.h"
 #include "vgrasp/core/cost_function.h"
+#include "vgrasp/core/grasp_scorer.h"
 #include "vgrasp/core/kinematics.h"
 #include "vgrasp/core/perception.h"
 
@@ -32,8 +33,6 @@ struct DetectorParams {
   double lift = 0.10;             // m: ... and the pose lifted straight up after closing
   double min_tip_height = 0.003;  // m above the table: lower fingertips are infeasible (§3.1.6)
   double joint_limit_margin = 0.087;  // rad (5°) from a limit: infeasible (§3.1.6)
-  int batch = 32;                     // classifier chunk (classifier.h)
-  int threads = 2;                    // grasp images in parallel (the classifier has its own)
   void validate() const;
 };
 
@@ -44,10 +43,14 @@ struct SelectedGrasp {
   CostTerms terms;                      // raw values (vcloud)
 };
 
-// Counts after each stage; timings in seconds.
+// Counts after each stage (N as the paper counts it: poses); timings in seconds.
 struct DetectionStages {
-  int candidates = 0;       // step IV
-  int after_filters = 0;    // step V (= candidates for the gpd detectors)
+  std::string scorer;       // the step VI scorer's name
+  int poses = 0;            // step IV: hand poses evaluated (N)
+  int candidates = 0;       // step IV: collision-free hands among them
+  int after_keypoints = 0;  // step V, §3.1 (= candidates for the gpd detectors)
+  int after_filters = 0;    // step V, §3.2: what reaches step VI (= candidates for gpd)
+  int scored = 0;           // step VI: candidates the scorer looked at
   int classified_good = 0;  // step VI: score > 0
   int reachable = 0;        // IK for grasp and pre-grasp, within limits, above the table
   double seconds_perception = 0, seconds_images = 0, seconds_classifier = 0, seconds_selection = 0,
@@ -64,29 +67,38 @@ struct Detection {
   PerceptionReport perception;
 };
 
+// What one detection may be given besides the frames.
+struct DetectionContext {
+  // Step IV does not sample on it (background.h; an extension beyond the paper).
+  const BackgroundModel* background = nullptr;
+  // Replaces the detector's own scorer for this detection (an oracle built from the current
+  // ground truth; grasp_scorer.h).
+  const GraspScorer* scorer = nullptr;
+};
+
 // What an experiment needs of a detector (tests script one; Detector is the real one).
 class GraspDetector {
  public:
   virtual ~GraspDetector() = default;
   // One detection from the frames of one observation; `current` is the arm's configuration.
-  // With `background` (background.h), step IV does not sample on it.
   virtual Detection detect(const std::vector<Frame>& frames, const Kinematics& kin,
                            const JointVector& current, Rng& rng,
-                           const BackgroundModel* background = nullptr) const = 0;
+                           const DetectionContext& ctx = {}) const = 0;
 };
 
 class Detector final : public GraspDetector {
  public:
-  Detector(DetectorKind kind, const DetectorParams& p, const GraspClassifier& classifier);
+  // `scorer` must outlive the detector.
+  Detector(DetectorKind kind, const DetectorParams& p, const GraspScorer& scorer);
   DetectorKind kind() const { return kind_; }
   Detection detect(const std::vector<Frame>& frames, const Kinematics& kin,
                    const JointVector& current, Rng& rng,
-                   const BackgroundModel* background = nullptr) const override;
+                   const DetectionContext& ctx = {}) const override;
 
  private:
   DetectorKind kind_;
   DetectorParams p_;
-  const GraspClassifier& clf_;
+  const GraspScorer& scorer_;
 };
 
 }  // namespace vgrasp

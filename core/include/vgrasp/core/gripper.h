@@ -21,10 +21,18 @@ struct GripperGeometry {
   double depth = 0.06;          // m, usable finger length from palm to tip along x
   double height = 0.018;        // m, finger extent along z (our pad: 18 mm)
   double init_bite = 0.01;      // m, how far the fingertips start past the sampled point (GPD)
+  // m from the fingertips back to the KG-2's palm: two 44 mm phalanges to the proximal finger
+  // axes (0.11482 m below link_6, facts §1.2), where the palm face of the hand body sits
+  // (models/mico2_kg2: palm_col ends 0.115 m below link_6). The paper's blue key point is "placed
+  // at the palm of the gripper" (§3.1, Fig. 9), so it sits depth - palm_to_tip = 2.8 cm behind
+  // the hand frame's origin (GPD's "bottom" plane, where the usable finger length starts).
+  double palm_to_tip = 0.088;
   // Outer width of the open hand: aperture plus both fingers.
   double outer_diameter() const { return max_aperture + 2.0 * finger_width; }
   // Radius of a sphere that covers the open hand about its closing-region centre — the paper's
   // rule for the v-cloud thickness l (§2.4): half the diagonal of the hand's footprint.
+  // The palm key point's x in the hand frame (negative: behind the hand origin).
+  double palm_x() const { return depth - palm_to_tip; }
   double covering_radius() const { return 0.5 * std::hypot(outer_diameter(), depth); }
 };
 

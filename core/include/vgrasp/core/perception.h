@@ -30,11 +30,13 @@ struct PerceptionParams {
 struct PerceptionReport {
   size_t cloud_points = 0, vcloud_points = 0, mapped_cloud = 0, mapped_vcloud = 0;
   CandidateStats candidate_stats;
-  int candidates = 0;
+  int poses = 0;       // N: hand poses evaluated in step IV (candidate_stats.hands_evaluated)
+  int candidates = 0;  // the collision-free hands among them
   FilterReport filters;
-  int survivors = 0;
+  int survivors = 0;  // what reaches step VI (= candidates without the v-cloud filters)
   double seconds_map = 0, seconds_candidates = 0, seconds_filters = 0, seconds_total = 0;
-  double survive_share() const { return candidates ? double(survivors) / candidates : 0.0; }
+  // The paper's §4.6 share "of the total grasp candidates" fed to the classifier: over N.
+  double survive_share() const { return poses ? double(survivors) / poses : 0.0; }
 };
 
 struct PerceptionResult {

@@ -16,7 +16,7 @@ namespace vgrasp::sim {
 struct SurfaceSamples {
   std::vector<Eigen::Vector3f> points;   // world frame
   std::vector<Eigen::Vector3f> normals;  // outward, unit
-  std::vector<int> object;               // 1-based object id
+  std::vector<int> object;               // 1-based object id; 0: an obstacle (background), never grasped
 };
 
 // Samples the outer surface of `spec` (parts' surfaces inside another part are dropped) at about

@@ -19,7 +19,7 @@ struct TrainingDataParams {
   uint64_t first_seed = 100000;          // training seeds: disjoint from evaluation (1000..99999)
   int rounds = 10;
   int candidates_per_round = 40;  // drawn at random among the round's candidates
-  int samples = 2000;             // N of step IV (paper §4.1)
+  int candidates = 2000;          // N of step IV, hand poses (paper §4.1; core/candidates.h)
   bool physics = true;            // false: geometric labels only (fast)
   GraspImageParams image;
   PhysicsLabelParams physics_params;

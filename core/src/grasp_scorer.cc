@@ -1,0 +1,57 @@
+#include "vgrasp/core/grasp_scorer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+#include "vgrasp/core/classifier.h"
+#include "vgrasp/core/error.h"
+#include "vgrasp/core/grasp_image.h"
+
+namespace vgrasp {
+
+namespace {
+using clk = std::chrono::steady_clock;
+double since(clk::time_point t) { return std::chrono::duration<double>(clk::now() - t).count(); }
+}  // namespace
+
+void check_scorer_name(const std::string& n) {
+  if (n == "onnx" || n == "oracle-geometric" || n == "oracle-physics") return;
+  throw Error("scorer: unknown name '" + n +
+              "' (expected onnx, oracle-geometric or oracle-physics)");
+}
+
+ClassifierScorer::ClassifierScorer(const GraspClassifier& classifier, const GripperGeometry& g,
+                                   int batch, int threads)
+    : clf_(classifier), g_(g), batch_(batch), threads_(threads) {
+  if (batch <= 0) throw Error("classifier scorer: batch must be positive");
+}
+
+std::vector<float> ClassifierScorer::score(const std::vector<GraspCandidate>& cands,
+                                           const PerceptionResult& res, ScorerStats* stats) const {
+  auto t = clk::now();
+  const GraspImageMaker maker(res.mapped_cloud, res.normals, *res.map, g_, {});
+  std::vector<GraspImage> images(cands.size());
+  {
+    // Images are independent: split them over the pipeline's threads.
+    const int nt = std::max(1, std::min<int>(threads_, static_cast<int>(images.size() / 16 + 1)));
+    std::vector<std::thread> pool;
+    for (int k = 0; k < nt; ++k)
+      pool.emplace_back([&, k] {
+        for (size_t i = static_cast<size_t>(k); i < images.size(); i += static_cast<size_t>(nt))
+          images[i] = maker.make(cands[i]);
+      });
+    for (auto& th : pool) th.join();
+  }
+  const double t_images = since(t);
+  t = clk::now();
+  std::vector<float> scores = images.empty() ? std::vector<float>{} : clf_.score(images, batch_);
+  if (stats) {
+    stats->scored = static_cast<int>(cands.size());
+    stats->seconds_images = t_images;
+    stats->seconds_scoring = since(t);
+  }
+  return scores;
+}
+
+}  // namespace vgrasp
