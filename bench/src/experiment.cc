@@ -370,7 +370,7 @@ std::vector<StageSummary> summarise(const std::string& trials_path,
       throw input_error(file, "stage", "line " + std::to_string(line) + ": " + e.what());
     }
   };
-  std::map<std::string, std::map<std::string, int>> outcomes;
+  std::map<std::string, std::map<std::string, int>> outcomes, label_yes, label_no, lost;
   std::map<std::string, double> robot_seconds;
   {
     std::ifstream in(trials_path);
@@ -415,11 +415,15 @@ std::vector<StageSummary> summarise(const std::string& trials_path,
             const bool ok = j.at("success").get<bool>();
             const bool phys = j.at("label_physics").get<int>() == 1;
             const bool geo = j.value("label_geometric", 0) == 1;
-            if (ok)
+            if (ok) {
+              ++s.succeeded_diagnosed;
               s.succeeded_free_hand_ok += phys;
-            else {
+              if (!phys)
+                ++label_no[s.stage.id()][j.value("label_physics_outcome", std::string("?"))];
+            } else {
               s.failed_free_hand_ok += phys;
               s.failed_geometric_ok += geo;
+              if (phys) ++label_yes[s.stage.id()][j.at("outcome").get<std::string>()];
             }
           }
           robot_seconds[s.stage.id()] += j.at("robot_seconds").get<double>();
@@ -432,6 +436,7 @@ std::vector<StageSummary> summarise(const std::string& trials_path,
         } else if (ev == "no grasp") {
           ++s.trials;
           ++s.no_grasp;
+          ++lost[s.stage.id()][j.value("lost_at", std::string("?"))];
         } else {
           throw Error("unknown event '" + ev + "'");
         }
@@ -469,6 +474,9 @@ std::vector<StageSummary> summarise(const std::string& trials_path,
       s.seconds_detection = det_time[id].first / det_time[id].second;
     if (s.attempts) s.seconds_execution = robot_seconds[id] / s.attempts;
     for (const auto& [k, v] : outcomes[id]) s.outcomes.emplace_back(k, v);
+    for (const auto& [k, v] : label_yes[id]) s.label_yes_arm_failed.emplace_back(k, v);
+    for (const auto& [k, v] : label_no[id]) s.label_no_arm_succeeded.emplace_back(k, v);
+    for (const auto& [k, v] : lost[id]) s.lost_at.emplace_back(k, v);
   }
   return out;
 }
@@ -542,15 +550,38 @@ std::string failure_breakdown_markdown(const std::vector<StageSummary>& v) {
     if (s.faults) o << (first ? "" : "; ") << "backend faults " << s.faults << " (rounds ended)";
     o << " |\n";
   }
+  auto list = [](const std::vector<std::pair<std::string, int>>& v) {
+    std::string t;
+    for (const auto& [k, n] : v) t += (t.empty() ? "" : ", ") + k + " " + std::to_string(n);
+    return t.empty() ? std::string("–") : t;
+  };
+  bool lost_any = false;
+  for (const auto& s : v) lost_any |= !s.lost_at.empty();
+  if (lost_any) {
+    o << "\nDetections without a grasp, by the step that lost the last candidate:\n\n"
+         "| stage | detections | no grasp, lost at |\n|---|---|---|\n";
+    for (const auto& s : v)
+      o << "| " << s.stage.id() << " | " << s.detections << " | " << list(s.lost_at) << " |\n";
+  }
   bool any = false;
   for (const auto& s : v) any |= s.diagnosed > 0;
   if (any) {
     o << "\nDiagnosis (ground-truth labels of the executed grasps, `--diagnose`):\n\n"
          "| stage | attempts labelled | successes the free hand also lifts | failures the free "
-         "hand lifts | failures GPD's geometric label calls good |\n|---|---|---|---|---|\n";
-    for (const auto& s : v)
+         "hand lifts | failures GPD's geometric label calls good | free-hand label agrees with "
+         "the arm | label yes, arm failed (arm's outcome) | label no, arm succeeded (free "
+         "hand's outcome) |\n|---|---|---|---|---|---|---|---|\n";
+    int n = 0, agree = 0;
+    for (const auto& s : v) {
       o << "| " << s.stage.id() << " | " << s.diagnosed << " | " << s.succeeded_free_hand_ok
-        << " | " << s.failed_free_hand_ok << " | " << s.failed_geometric_ok << " |\n";
+        << " | " << s.failed_free_hand_ok << " | " << s.failed_geometric_ok << " | "
+        << fmt("%.1f %%", 100 * s.label_agreement()) << " | " << list(s.label_yes_arm_failed)
+        << " | " << list(s.label_no_arm_succeeded) << " |\n";
+      n += s.diagnosed;
+      agree += static_cast<int>(std::lround(s.label_agreement() * s.diagnosed));
+    }
+    o << "\nOver all " << n << " labelled attempts the free-hand label agrees with the arm in "
+      << agree << " (" << fmt("%.1f %%", n ? 100.0 * agree / n : 0.0) << ").\n";
   }
   return o.str();
 }

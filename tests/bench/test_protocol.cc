@@ -295,6 +295,42 @@ TEST(Protocol, AnOracleScorerOnABackendWithoutGroundTruthIsOneClearError) {
   EXPECT_THROW(p.validate(), Error);
 }
 
+TEST(Protocol, LabelExecutionAgreementAndNoGraspReasonsCountedFromTheLog) {
+  // Four labelled attempts, by hand: label yes + success, label no + failure (both agree), label
+  // yes + dropped while carrying, label no ("dropped") + success (both disagree); one detection
+  // lost at the classifier.
+  const fs::path dir = fresh_dir("vgrasp_protocol_agree");
+  fs::create_directories(dir);
+  {
+    const std::string st = R"("stage":{"background":"steps","cameras":1,"detector":"vcloud"})";
+    auto att = [&](bool ok, int label, const char* outcome, const char* label_outcome) {
+      return std::string("{\"event\":\"attempt\",") + st +
+             ",\"candidates\":10,\"after_filters\":2,\"poses\":80,\"success\":" +
+             (ok ? "true" : "false") + ",\"outcome\":\"" + outcome +
+             "\",\"robot_seconds\":1.0,\"label_physics\":" + std::to_string(label) +
+             ",\"label_physics_outcome\":\"" + label_outcome + "\"}\n";
+    };
+    std::ofstream f(dir / "trials.jsonl");
+    f << "{\"event\":\"round\"," << st << ",\"objects_placed\":10,\"completeness\":0.8}\n"
+      << att(true, 1, "success", "lifted") << att(false, 0, "closed on nothing", "dropped")
+      << att(false, 1, "dropped while carrying", "lifted") << att(true, 0, "success", "dropped")
+      << "{\"event\":\"no grasp\"," << st
+      << R"(,"candidates":10,"after_filters":0,"poses":80,"lost_at":"classifier"})"
+      << "\n";
+  }
+  const auto sum = summarise((dir / "trials.jsonl").string(), "");
+  ASSERT_EQ(sum.size(), 1u);
+  EXPECT_EQ(sum[0].diagnosed, 4);
+  EXPECT_DOUBLE_EQ(sum[0].label_agreement(), 0.5);
+  using Count = std::vector<std::pair<std::string, int>>;
+  EXPECT_EQ(sum[0].label_yes_arm_failed, (Count{{"dropped while carrying", 1}}));
+  EXPECT_EQ(sum[0].label_no_arm_succeeded, (Count{{"dropped", 1}}));
+  EXPECT_EQ(sum[0].lost_at, (Count{{"classifier", 1}}));
+  EXPECT_DOUBLE_EQ(sum[0].classifier_share(), 8.0 / 400.0);
+  const std::string md = failure_breakdown_markdown(sum);
+  EXPECT_NE(md.find("agrees with the arm in 2 (50.0 %)"), std::string::npos) << md;
+}
+
 TEST(Protocol, AMalformedTrialLogNamesTheFileAndLine) {
   const fs::path dir = fresh_dir("vgrasp_protocol_bad");
   fs::create_directories(dir);

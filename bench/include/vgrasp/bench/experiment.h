@@ -127,6 +127,18 @@ struct StageSummary {
   // With --diagnose: attempts labelled, and how the free-hand physics label and the geometric
   // label judged the grasps that failed under the arm.
   int diagnosed = 0, failed_free_hand_ok = 0, failed_geometric_ok = 0, succeeded_free_hand_ok = 0;
+  int succeeded_diagnosed = 0;
+  // Where label and arm disagree: the arm's outcome when the free hand lifted the object but the
+  // arm failed, and the free hand's outcome when the arm succeeded but the free hand did not.
+  std::vector<std::pair<std::string, int>> label_yes_arm_failed, label_no_arm_succeeded;
+  // Detections that gave no grasp, by the stage at which the last candidate was lost.
+  std::vector<std::pair<std::string, int>> lost_at;
+  // Share of labelled attempts where the free-hand label and the arm's outcome agree.
+  double label_agreement() const {
+    const int failed = diagnosed - succeeded_diagnosed;
+    return diagnosed ? double(succeeded_free_hand_ok + failed - failed_free_hand_ok) / diagnosed
+                     : 0;
+  }
   // N as the paper counts it (hand poses, candidates.h), summed; 0 in logs written before that
   // counting, whose share is then over the collision-free hands.
   long poses = 0;
