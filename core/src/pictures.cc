@@ -76,7 +76,7 @@ void write_keypoint_picture(const std::string& path, const GraspCandidate& c,
   const Eigen::Isometry3d T_hand_world = c.T_world_hand.inverse();
   // Hand frame: x approach drawn upwards from the palm near the bottom, y to the right.
   auto to_px = [&](double x, double y) {
-    return cv::Point(static_cast<int>(S / 2 + y * px), static_cast<int>(S * 0.8 - x * px));
+    return cv::Point(static_cast<int>(S / 2 + y * px), static_cast<int>(S * 0.7 - x * px));
   };
   const double r = map.resolution();
   for (int pass = 0; pass < 2; ++pass) {
@@ -91,9 +91,13 @@ void write_keypoint_picture(const std::string& path, const GraspCandidate& c,
     }
   }
   const double ha = g.max_aperture / 2, fw = g.finger_width;
-  cv::rectangle(img, to_px(g.depth, -ha - fw), to_px(0, -ha), {255, 255, 255}, 1);
-  cv::rectangle(img, to_px(g.depth, ha), to_px(0, ha + fw), {255, 255, 255}, 1);
-  cv::rectangle(img, to_px(0, -ha - fw), to_px(-0.01, ha + fw), {255, 255, 255}, 1);
+  // Fingers from the KG-2's palm (where the blue key point sits) to the tips; the part in front of
+  // the hand origin is the usable length GPD's search works with.
+  const double palm = g.palm_x();
+  cv::rectangle(img, to_px(g.depth, -ha - fw), to_px(palm, -ha), {255, 255, 255}, 1);
+  cv::rectangle(img, to_px(g.depth, ha), to_px(palm, ha + fw), {255, 255, 255}, 1);
+  cv::rectangle(img, to_px(palm, -ha - fw), to_px(palm - 0.01, ha + fw), {255, 255, 255}, 1);
+  cv::line(img, to_px(0, -ha), to_px(0, ha), {120, 120, 120}, 1);
   const KeyPoints k = key_points(c, g);
   auto mark = [&](const Eigen::Vector3d& w, const cv::Scalar& col) {
     const Eigen::Vector3d q = T_hand_world * w;
