@@ -6,13 +6,13 @@
 #                             labelled by the free hand: the label-execution agreement)
 #   results/oracle/geometric  oracle-geometric, one camera (6 stages)
 # all with N = 2000 hand poses as the paper counts them. Each folder resumes when run again.
-# Arguments: which of physics, onnx, geometric to run (default all three, in that order).
+# Arguments: which of physics, geometric, onnx to run (default all three, in that order).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./tools/build.sh release >/dev/null
 vg=./build/release/tools/vgrasp
 parts=("$@")
-[ ${#parts[@]} -eq 0 ] && parts=(physics onnx geometric)
+[ ${#parts[@]} -eq 0 ] && parts=(physics geometric onnx)
 for part in "${parts[@]}"; do
   start=$(date +%s)
   case "$part" in
