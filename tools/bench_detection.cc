@@ -2,11 +2,19 @@
 // the median time of one detection for vcloud, gpd and gpd-heuristic (N = 2000, the shipped
 // classifier), split by stage, with the candidate counts; and the wall time of one simulated
 // attempt (the vcloud grasp executed by the arm). Medians over rounds of different seeds.
+//
+// `vgrasp_bench_detection --profile SCENE CAMERAS DETECTOR SEED` runs one detection only, between
+// callgrind's zero-stats and dump-stats requests, so that under
+//   valgrind --tool=callgrind vgrasp_bench_detection --profile steps 1 vcloud 300
+// the dump holds the instructions of that detection alone, on all threads — a count that does not
+// depend on what else the machine is doing (the issue-12 profile).
 #include <cstdio>
 #include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
+
+#include <valgrind/callgrind.h>
 
 #include "bench_util.h"
 #include "vgrasp/core/classifier.h"
@@ -18,9 +26,45 @@
 using namespace vgrasp;
 using namespace vgrasp::benchutil;
 
+namespace {
+
+int profile_one(const std::string& root, const std::string& scene, int cams,
+                const std::string& detector, uint64_t seed) {
+  const GraspClassifier clf(root + "/models/classifier/lenet_15ch.onnx", 15, 60, 2);
+  DetectorParams dp;
+  const ClassifierScorer scorer(clf, dp.perception.gripper);
+  const Detector det(detector_from_name(detector), dp, scorer);
+  sim::EglContext egl;
+  sim::SceneConfig cfg = sim::load_scene(root + "/scenes/" + scene + ".yaml");
+  sim::use_cameras(cfg, cams);
+  const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+  sim::World world(cfg, pool, seed);
+  sim::SimBackend be(world, egl);
+  const auto obs = be.observe();
+  const Kinematics& kin = be.kinematics();
+  const JointVector q = be.joints();
+  Rng rng(seed, 5);
+  CALLGRIND_ZERO_STATS;
+  const Detection d = det.detect(obs.frames, kin, q, rng);
+  CALLGRIND_DUMP_STATS_AT("one detection");
+  const auto& s = d.stages;
+  std::printf(
+      "%s %d %s seed %llu: total %.3f s (I-V %.3f, images %.3f, classifier %.3f, VII %.3f); "
+      "poses %d, collision-free %d, to the classifier %d, good %d, reachable %d\n",
+      scene.c_str(), cams, detector.c_str(), static_cast<unsigned long long>(seed),
+      s.seconds_total, s.seconds_perception, s.seconds_images, s.seconds_classifier,
+      s.seconds_selection, s.poses, s.candidates, s.after_filters, s.classified_good, s.reachable);
+  return 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 5;
   const std::string root = VGRASP_SOURCE_DIR;
+  if (argc == 6 && std::string(argv[1]) == "--profile")
+    return profile_one(root, argv[2], std::atoi(argv[3]), argv[4],
+                       static_cast<uint64_t>(std::atoll(argv[5])));
+  const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 5;
   const GraspClassifier clf(root + "/models/classifier/lenet_15ch.onnx", 15, 60, 2);
   DetectorParams dp;
   const ClassifierScorer scorer(clf, dp.perception.gripper);

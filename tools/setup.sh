@@ -24,8 +24,8 @@ PACKAGES=(
   python3-matplotlib
   # classifier training (Debian's PyTorch, run with /usr/bin/python3) and its data
   python3-torch python3-onnx python3-h5py python3-numpy
-  # tests and benchmarks
-  libgtest-dev libgmock-dev
+  # tests and benchmarks (valgrind: callgrind's client requests in vgrasp_bench_detection --profile)
+  libgtest-dev libgmock-dev valgrind
 )
 
 SUDO=""
