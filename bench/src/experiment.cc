@@ -409,7 +409,14 @@ std::vector<StageSummary> summarise(const std::string& trials_path,
           ++s.trials;
           ++s.attempts;
           s.removed += j.at("success").get<bool>();
-          ++outcomes[s.stage.id()][j.at("outcome").get<std::string>()];
+          {
+            // Drops are split by where the object went (not lifted, fell out while carried,
+            // missed the box): they point at different parts of the execution.
+            std::string o = j.at("outcome").get<std::string>();
+            const std::string detail = j.value("detail", std::string());
+            if (o == "dropped while carrying" && !detail.empty()) o += " (" + detail + ")";
+            ++outcomes[s.stage.id()][o];
+          }
           if (j.contains("label_physics")) {
             ++s.diagnosed;
             const bool ok = j.at("success").get<bool>();
