@@ -4,8 +4,14 @@
 by `vgrasp experiment` / `vgrasp table2`). Used for bench/ORACLE.md.
 
 usage: tools/oracle_compare.py LABEL=DIR [LABEL=DIR ...]
+       tools/oracle_compare.py --counts DIR    mean counts per detection, per stage, from
+                                               DIR/trials.jsonl (N, collision-free, key points,
+                                               V_g, reachable, scored, positive) and the trials
+                                               without a grasp
 """
+import collections
 import csv
+import json
 import os
 import sys
 
@@ -28,7 +34,36 @@ def load(path):
     return rows
 
 
+def counts(path):
+    fields = ["poses", "candidates", "after_keypoints", "after_filters", "reachable", "scored",
+              "classified_good"]
+    sums = collections.OrderedDict()
+    for line in open(os.path.join(path, "trials.jsonl")):
+        j = json.loads(line)
+        if j["event"] in ("round", "fault"):
+            continue
+        st = j["stage"]
+        k = (st["background"], st["cameras"], st["detector"])
+        s = sums.setdefault(k, {"n": 0, "no grasp": 0, **{f: 0 for f in fields}})
+        s["n"] += 1
+        s["no grasp"] += j["event"] == "no grasp"
+        for f in fields:
+            s[f] += j.get(f, 0)
+    head = ["background", "cameras", "method", "detections"] + [
+        "N", "collision-free", "after key points", "after V_g", "reachable", "scored",
+        "positive", "no grasp"]
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
+    for k, s in sums.items():
+        n = s["n"]
+        row = [k[0], str(k[1]), k[2], str(n)] + ["%.0f" % (s[f] / n) for f in fields]
+        row += ["%d" % s["no grasp"]]
+        print("| " + " | ".join(row) + " |")
+
+
 def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "--counts":
+        return counts(sys.argv[2])
     if len(sys.argv) < 2 or any("=" not in a for a in sys.argv[1:]):
         sys.exit(__doc__)
     runs = [(a.split("=", 1)[0], load(a.split("=", 1)[1])) for a in sys.argv[1:]]
