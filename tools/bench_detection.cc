@@ -51,9 +51,9 @@ int profile_one(const std::string& root, const std::string& scene, int cams,
   std::printf(
       "%s %d %s seed %llu: total %.3f s (I-V %.3f, images %.3f, classifier %.3f, VII %.3f); "
       "poses %d, collision-free %d, to the classifier %d, good %d, reachable %d\n",
-      scene.c_str(), cams, detector.c_str(), static_cast<unsigned long long>(seed),
-      s.seconds_total, s.seconds_perception, s.seconds_images, s.seconds_classifier,
-      s.seconds_selection, s.poses, s.candidates, s.after_filters, s.classified_good, s.reachable);
+      scene.c_str(), cams, detector.c_str(), static_cast<unsigned long long>(seed), s.seconds_total,
+      s.seconds_perception, s.seconds_images, s.seconds_classifier, s.seconds_selection, s.poses,
+      s.candidates, s.after_filters, s.classified_good, s.reachable);
   return 0;
 }
 
