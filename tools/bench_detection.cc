@@ -64,7 +64,14 @@ int main(int argc, char** argv) {
   if (argc == 6 && std::string(argv[1]) == "--profile")
     return profile_one(root, argv[2], std::atoi(argv[3]), argv[4],
                        static_cast<uint64_t>(std::atoll(argv[5])));
+  // vgrasp_bench_detection [ROUNDS] [--only SCENE CAMERAS]: all six settings, or one.
   const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 5;
+  std::vector<std::string> scenes = {"steps", "pillars", "tabletop"};
+  std::vector<int> cam_counts = {1, 2};
+  if (argc == 5 && std::string(argv[2]) == "--only") {
+    scenes = {argv[3]};
+    cam_counts = {std::atoi(argv[4])};
+  }
   const GraspClassifier clf(root + "/models/classifier/lenet_15ch.onnx", 15, 60, 2);
   DetectorParams dp;
   const ClassifierScorer scorer(clf, dp.perception.gripper);
@@ -74,17 +81,19 @@ int main(int argc, char** argv) {
   sim::EglContext egl;
   std::printf(
       "vgrasp detection benchmark: N = %d hand poses, %d rounds (seeds 300..) per setting, "
-      "medians\n\n",
+      "medians (seconds; I-V = map + normals + search + filters)\n\n",
       dp.perception.candidates.num_candidates, reps);
-  std::printf("%-9s %4s %-14s %9s %9s %9s %9s %9s %7s %7s %7s\n", "scene", "cams", "detector",
-              "total s", "I-V s", "images s", "clf s", "VII s", "cand", "to clf", "good");
+  std::printf("%-9s %4s %-14s %7s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %6s %6s\n", "scene",
+              "cams", "detector", "total", "I-V", "map", "normals", "search", "filters", "images",
+              "clf", "VII", "cand", "to clf", "good", "reach");
   std::vector<double> exec_wall, exec_sim;
-  for (const char* name : {"steps", "pillars", "tabletop"})
-    for (int cams : {1, 2}) {
+  for (const std::string& name : scenes)
+    for (int cams : cam_counts) {
       sim::SceneConfig cfg = sim::load_scene(root + "/scenes/" + name + ".yaml");
       sim::use_cameras(cfg, cams);
       const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
-      std::map<int, std::vector<double>> tot, per, img, cls, sel, cand, to_clf, good;
+      constexpr int kCols = 13;
+      std::map<int, std::vector<double>> col[kCols];
       for (int i = 0; i < reps; ++i) {
         sim::World world(cfg, pool, static_cast<uint64_t>(300 + i));
         sim::SimBackend be(world, egl);
@@ -93,14 +102,22 @@ int main(int argc, char** argv) {
         for (int k = 0; k < 3; ++k) {
           Rng rng(300 + i, 5);
           const Detection d = dets[k].detect(obs.frames, be.kinematics(), be.joints(), rng);
-          tot[k].push_back(d.stages.seconds_total);
-          per[k].push_back(d.stages.seconds_perception);
-          img[k].push_back(d.stages.seconds_images);
-          cls[k].push_back(d.stages.seconds_classifier);
-          sel[k].push_back(d.stages.seconds_selection);
-          cand[k].push_back(d.stages.candidates);
-          to_clf[k].push_back(d.stages.after_filters);
-          good[k].push_back(d.stages.classified_good);
+          const auto& s = d.stages;
+          const auto& r = d.perception;
+          const double v[kCols] = {s.seconds_total,
+                                   s.seconds_perception,
+                                   r.seconds_map,
+                                   r.candidate_stats.seconds_normals,
+                                   r.candidate_stats.seconds_search,
+                                   r.seconds_filters,
+                                   s.seconds_images,
+                                   s.seconds_classifier,
+                                   s.seconds_selection,
+                                   double(s.candidates),
+                                   double(s.after_filters),
+                                   double(s.classified_good),
+                                   double(s.reachable)};
+          for (int c = 0; c < kCols; ++c) col[c][k].push_back(v[c]);
           if (k == 0) vbest = d.best;
         }
         if (vbest && cams == 1) {
@@ -110,15 +127,17 @@ int main(int argc, char** argv) {
           exec_sim.push_back(r.execution_seconds);
         }
       }
-      for (int k = 0; k < 3; ++k)
-        std::printf("%-9s %4d %-14s %9.3f %9.3f %9.3f %9.3f %9.3f %7.0f %7.0f %7.0f\n", name, cams,
-                    detector_name(dets[k].kind()), median(tot[k]), median(per[k]), median(img[k]),
-                    median(cls[k]), median(sel[k]), median(cand[k]), median(to_clf[k]),
-                    median(good[k]));
+      for (int k = 0; k < 3; ++k) {
+        std::printf("%-9s %4d %-14s", name.c_str(), cams, detector_name(dets[k].kind()));
+        for (int c = 0; c < kCols; ++c) std::printf(c < 9 ? " %7.3f" : " %6.0f", median(col[c][k]));
+        std::printf("\n");
+        std::fflush(stdout);
+      }
     }
-  std::printf(
-      "\nexecution of one attempt (1 camera, the vcloud grasp): median %.2f s wall for %.1f s "
-      "simulated (%zu attempts)\n",
-      median(exec_wall), median(exec_sim), exec_wall.size());
+  if (!exec_wall.empty())
+    std::printf(
+        "\nexecution of one attempt (1 camera, the vcloud grasp): median %.2f s wall for %.1f s "
+        "simulated (%zu attempts)\n",
+        median(exec_wall), median(exec_sim), exec_wall.size());
   return 0;
 }

@@ -101,6 +101,25 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     if (!line_ik(kin, ik->T_world_hand, Eigen::Vector3d(0, 0, p_.lift), ik->q)) return std::nullopt;
     return ik;
   };
+  // feasible() of every candidate, in order; on the pipeline's threads when the kinematics allow
+  // (each candidate's answer depends on it alone, so the split does not change it).
+  auto feasible_all = [&](const std::vector<GraspCandidate>& cs) {
+    std::vector<std::optional<GraspIk>> out(cs.size());
+    const int n = static_cast<int>(cs.size());
+    const int nt =
+        kin.concurrent() ? std::max(1, std::min(p_.perception.candidates.threads, n / 4)) : 1;
+    if (nt <= 1) {
+      for (int i = 0; i < n; ++i) out[i] = feasible(cs[i]);
+      return out;
+    }
+    std::vector<std::thread> pool;
+    for (int k = 0; k < nt; ++k)
+      pool.emplace_back([&, k] {
+        for (int i = n * k / nt; i < n * (k + 1) / nt; ++i) out[i] = feasible(cs[i]);
+      });
+    for (auto& th : pool) th.join();
+    return out;
+  };
   // The detector's ranking values of reachable candidates (eq. 2 for vcloud, the thesis heuristic,
   // or the score alone for gpd); higher is better.
   auto rank = [&](const std::vector<GraspCandidate>& c, const std::vector<GraspIk>& iks,
@@ -151,11 +170,12 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     auto t = clk::now();
     std::vector<GraspCandidate> ok;
     std::vector<GraspIk> iks;
-    for (const auto& c : res.survivors)
-      if (const auto ik = feasible(c)) {
-        ok.push_back(c);
+    const auto all = feasible_all(res.survivors);
+    for (size_t i = 0; i < all.size(); ++i)
+      if (all[i]) {
+        ok.push_back(res.survivors[i]);
         ok.back().score = 1.f;  // the score term is left out of the first ranking
-        iks.push_back(*ik);
+        iks.push_back(*all[i]);
       }
     st.reachable = static_cast<int>(ok.size());
     if (ok.empty()) {
@@ -194,8 +214,48 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     return finish("");
   }
 
-  // Step VI: score every survivor; keep scores > 0 (paper §2.1 VI).
   auto t = clk::now();
+  if (p_.reachability_first && kind_ != DetectorKind::Gpd) {
+    // Eq. 2 and the thesis heuristic rank every candidate that is both classifier-positive and
+    // reachable, so the order of the two tests does not change the choice: the feasibility test
+    // (~0.1 ms of IK) goes first and the classifier (~2 ms per image) sees only reachable
+    // survivors. Filtering keeps the order, the ranking gets the same list, the first maximum
+    // is the same candidate (test Detector.ReachabilityFirstChoosesTheSameGrasp...).
+    std::vector<GraspCandidate> ok;
+    std::vector<GraspIk> iks;
+    const auto all = feasible_all(res.survivors);
+    for (size_t i = 0; i < all.size(); ++i)
+      if (all[i]) {
+        ok.push_back(res.survivors[i]);
+        iks.push_back(*all[i]);
+      }
+    st.seconds_selection = since(t);
+    if (ok.empty()) return finish("reachability");
+    t = clk::now();
+    ScorerStats ss;
+    const std::vector<float> scores = scorer.score(ok, res, &ss);
+    note_scoring(ss, since(t));
+    t = clk::now();
+    std::vector<GraspCandidate> good;
+    std::vector<GraspIk> good_iks;
+    for (size_t i = 0; i < ok.size(); ++i)
+      if (scores[i] > 0.f) {
+        good.push_back(ok[i]);
+        good.back().score = scores[i];
+        good_iks.push_back(iks[i]);
+      }
+    st.classified_good = st.reachable = static_cast<int>(good.size());
+    if (good.empty()) return finish("classifier");
+    std::vector<CostTerms> terms;
+    const std::vector<double> value = rank(good, good_iks, terms);
+    const size_t b =
+        static_cast<size_t>(std::max_element(value.begin(), value.end()) - value.begin());
+    select(good[b], good_iks[b], value[b], terms[b]);
+    st.seconds_selection += since(t);
+    return finish("");
+  }
+
+  // Step VI: score every survivor; keep scores > 0 (paper §2.1 VI).
   ScorerStats ss;
   const std::vector<float> scores = scorer.score(res.survivors, res, &ss);
   note_scoring(ss, since(t));

@@ -2,6 +2,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -67,38 +68,138 @@ Eigen::Isometry3d end_effector_in_hand(const World& world, const GripperGeometry
   return T_link6_hand(g).inverse() * T_world_link6.inverse() * T_world_ee;
 }
 
+// The chain from the world to link_6 read off the model once: per body its fixed offset from the
+// parent and, for the six arm bodies, the hinge (anchor and axis in the body frame). Forward
+// kinematics and the Jacobian of the arm alone then cost six rotations, where mj_kinematics walks
+// every body of the world (field, box, ten objects) and mj_jac needs mj_comPos too: step VII's
+// IK spends its time there (bench/BENCHMARKS.md, issue 12). The same operations as MuJoCo's, in
+// the same order up to rounding; tests/sim/test_kinematics_chain.cc compares the two.
+struct ArmChain {
+  struct Link {
+    Eigen::Vector3d pos;     // body_pos: origin in the parent body's frame
+    Eigen::Quaterniond rot;  // body_quat
+    int joint = -1;          // arm joint index 0..5 of this body's hinge, or -1 (fixed)
+    Eigen::Vector3d anchor = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::UnitZ();
+    double qpos0 = 0;  // the hinge's reference angle (MuJoCo rotates by q - qpos0)
+  };
+  Eigen::Isometry3d T_world_root;  // the fixed pose of the first chain body's parent
+  std::vector<Link> links;         // root side first, link_6 last
+
+  // T_world_link6 and, if J != nullptr, the world anchors and axes of the six hinges.
+  Eigen::Isometry3d forward(const JointVector& q, Eigen::Vector3d* anchors,
+                            Eigen::Vector3d* axes) const {
+    Eigen::Quaterniond R(T_world_root.linear());
+    Eigen::Vector3d x = T_world_root.translation();
+    for (const Link& l : links) {
+      x = x + R * l.pos;
+      R = R * l.rot;
+      if (l.joint >= 0) {
+        const Eigen::Vector3d a = R * l.anchor + x, w = R * l.axis;
+        if (anchors) {
+          anchors[l.joint] = a;
+          axes[l.joint] = w;
+        }
+        R = R * Eigen::Quaterniond(Eigen::AngleAxisd(q[l.joint] - l.qpos0, l.axis));
+        R.normalize();
+        x = a - R * l.anchor;
+      }
+    }
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = R.toRotationMatrix();
+    T.translation() = x;
+    return T;
+  }
+};
+
+ArmChain read_chain(const mjModel* m, const mjData* d, const ArmAddresses& a) {
+  ArmChain c;
+  int jidx[6];
+  for (int j = 0; j < 6; ++j) jidx[j] = m->dof_jntid[a.dof[j]];
+  std::vector<int> bodies;
+  for (int b = a.link6_body; b > 0; b = m->body_parentid[b]) {
+    for (int k = 0; k < m->body_jntnum[b]; ++k)
+      if (std::find(jidx, jidx + 6, m->body_jntadr[b] + k) == jidx + 6)
+        throw Error("arm: the chain to link_6 moves with a joint that is not an arm joint");
+    if (m->body_jntnum[b] > 1) throw Error("arm: a chain body with more than one joint");
+    bodies.push_back(b);
+  }
+  // The root: everything above the body of the first arm joint is fixed in the world.
+  std::reverse(bodies.begin(), bodies.end());
+  size_t first = 0;
+  while (first < bodies.size() && m->body_jntnum[bodies[first]] == 0) ++first;
+  if (first == bodies.size()) throw Error("arm: no joint between the world and link_6");
+  const int root = m->body_parentid[bodies[first]];
+  c.T_world_root = Eigen::Isometry3d::Identity();
+  c.T_world_root.translation() =
+      Eigen::Vector3d(d->xpos[3 * root], d->xpos[3 * root + 1], d->xpos[3 * root + 2]);
+  c.T_world_root.linear() = Eigen::Quaterniond(d->xquat[4 * root], d->xquat[4 * root + 1],
+                                               d->xquat[4 * root + 2], d->xquat[4 * root + 3])
+                                .toRotationMatrix();
+  int seen = 0;
+  for (size_t i = first; i < bodies.size(); ++i) {
+    const int b = bodies[i];
+    ArmChain::Link l;
+    l.pos = Eigen::Vector3d(m->body_pos[3 * b], m->body_pos[3 * b + 1], m->body_pos[3 * b + 2]);
+    l.rot = Eigen::Quaterniond(m->body_quat[4 * b], m->body_quat[4 * b + 1],
+                               m->body_quat[4 * b + 2], m->body_quat[4 * b + 3]);
+    if (m->body_jntnum[b] == 1) {
+      const int jid = m->body_jntadr[b];
+      if (m->jnt_type[jid] != mjJNT_HINGE) throw Error("arm: a chain joint that is not a hinge");
+      l.joint = static_cast<int>(std::find(jidx, jidx + 6, jid) - jidx);
+      l.anchor =
+          Eigen::Vector3d(m->jnt_pos[3 * jid], m->jnt_pos[3 * jid + 1], m->jnt_pos[3 * jid + 2]);
+      l.axis =
+          Eigen::Vector3d(m->jnt_axis[3 * jid], m->jnt_axis[3 * jid + 1], m->jnt_axis[3 * jid + 2]);
+      l.qpos0 = m->qpos0[m->jnt_qposadr[jid]];
+      ++seen;
+    }
+    c.links.push_back(l);
+  }
+  if (seen != 6) throw Error("arm: expected the six arm joints between the world and link_6");
+  return c;
+}
+
 struct ArmKinematics::Impl {
   const mjModel* m;
   mjData* d;
   ArmAddresses a;
+  ArmChain chain;
   Eigen::Isometry3d T_link6_hand;
   IkParams p;
   JointVector lo, hi;
   std::vector<JointVector> starts;  // fixed pseudo-random starts, drawn once
   std::optional<JointVector> hint;  // a typical grasp configuration over the field (see below)
 
-  void set(const JointVector& q) const {
-    for (int j = 0; j < 6; ++j) d->qpos[a.qpos[j]] = q[j];
-    mj_kinematics(m, d);
-  }
-  Eigen::Isometry3d hand() const {  // after set()
-    const int b = a.link6_body;
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.translation() = Eigen::Vector3d(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
-    T.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b);
-    return T * T_link6_hand;
-  }
-  Jacobian jac(const Eigen::Vector3d& point) const {  // after set(); mj_jac needs xanchor/xaxis
-    mj_comPos(m, d);
-    std::vector<mjtNum> jp(3 * m->nv), jr(3 * m->nv);
-    mj_jac(m, d, jp.data(), jr.data(), point.data(), a.link6_body);
-    Jacobian J;
-    for (int r = 0; r < 3; ++r)
-      for (int j = 0; j < 6; ++j) {
-        J(r, j) = jp[r * m->nv + a.dof[j]];
-        J(r + 3, j) = jr[r * m->nv + a.dof[j]];
+  // T_world_hand at q, and (if J) the hand origin's Jacobian.
+  Eigen::Isometry3d hand(const JointVector& q, Jacobian* J) const {
+    if (p.model_kinematics) {
+      for (int j = 0; j < 6; ++j) d->qpos[a.qpos[j]] = q[j];
+      mj_kinematics(m, d);
+      const int b = a.link6_body;
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translation() = Eigen::Vector3d(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
+      T.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b);
+      T = T * T_link6_hand;
+      if (J) {  // mj_jac needs xanchor/xaxis and the com-based quantities of mj_comPos
+        mj_comPos(m, d);
+        std::vector<mjtNum> jp(3 * m->nv), jr(3 * m->nv);
+        mj_jac(m, d, jp.data(), jr.data(), T.translation().data(), a.link6_body);
+        for (int r = 0; r < 3; ++r)
+          for (int j = 0; j < 6; ++j) {
+            (*J)(r, j) = jp[r * m->nv + a.dof[j]];
+            (*J)(r + 3, j) = jr[r * m->nv + a.dof[j]];
+          }
       }
-    return J;
+      return T;
+    }
+    Eigen::Vector3d anchors[6], axes[6];
+    const Eigen::Isometry3d T = chain.forward(q, anchors, axes) * T_link6_hand;
+    if (J)
+      for (int j = 0; j < 6; ++j) {
+        J->block<3, 1>(0, j) = axes[j].cross(T.translation() - anchors[j]);
+        J->block<3, 1>(3, j) = axes[j];
+      }
+    return T;
   }
 };
 
@@ -109,6 +210,8 @@ ArmKinematics::ArmKinematics(const World& world, const GripperGeometry& g, const
   I.d = mj_makeData(I.m);
   mj_copyData(I.d, I.m, world.data());
   I.a = arm_addresses(world);
+  mj_kinematics(I.m, I.d);
+  I.chain = read_chain(I.m, I.d, I.a);
   I.T_link6_hand = T_link6_hand(g);
   I.p = p;
   for (int j = 0; j < 6; ++j) {
@@ -145,16 +248,17 @@ ArmKinematics::ArmKinematics(const World& world, const GripperGeometry& g, const
 ArmKinematics::~ArmKinematics() { mj_deleteData(impl_->d); }
 
 Eigen::Isometry3d ArmKinematics::forward(const JointVector& q) const {
-  impl_->set(q);
-  return impl_->hand();
+  return impl_->hand(q, nullptr);
 }
 
 Jacobian ArmKinematics::jacobian(const JointVector& q) const {
-  impl_->set(q);
-  return impl_->jac(impl_->hand().translation());
+  Jacobian J;
+  impl_->hand(q, &J);
+  return J;
 }
 
 JointVector ArmKinematics::lower() const { return impl_->lo; }
+bool ArmKinematics::concurrent() const { return !impl_->p.model_kinematics; }
 JointVector ArmKinematics::upper() const { return impl_->hi; }
 
 std::optional<JointVector> ArmKinematics::inverse(const Eigen::Isometry3d& T_world_hand,
@@ -171,8 +275,8 @@ std::optional<JointVector> ArmKinematics::inverse(const Eigen::Isometry3d& T_wor
     JointVector q = s == 0 ? current : s == 1 ? *I.hint : I.starts[static_cast<size_t>(s - 2)];
     bool converged = false;
     for (int it = 0; it < I.p.max_iterations; ++it) {
-      I.set(q);
-      const Eigen::Isometry3d T = I.hand();
+      Jacobian J;
+      const Eigen::Isometry3d T = I.hand(q, &J);
       Eigen::Matrix<double, 6, 1> e;
       e.head<3>() = T_world_hand.translation() - T.translation();
       const Eigen::AngleAxisd aa(T_world_hand.linear() * T.linear().transpose());
@@ -182,7 +286,6 @@ std::optional<JointVector> ArmKinematics::inverse(const Eigen::Isometry3d& T_wor
         converged = true;
         break;
       }
-      const Jacobian J = I.jac(T.translation());
       const Eigen::Matrix<double, 6, 6> A = J * J.transpose() + lambda2 * Jacobian::Identity();
       JointVector dq = J.transpose() * A.ldlt().solve(e);
       const double step = dq.cwiseAbs().maxCoeff();

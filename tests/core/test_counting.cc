@@ -87,6 +87,7 @@ TEST(Counting, ReferenceClassifiesAllCollisionFreeHandsProposedOnlyStepVSurvivor
   const RecordingScorer scorer;
   const NoArm arm;
   DetectorParams dp;
+  dp.reachability_first = false;  // the paper's order: step VI sees every step-V survivor
   for (DetectorKind kind : {DetectorKind::Gpd, DetectorKind::VCloud}) {
     const Detector det(kind, dp, scorer);
     Rng rng(3);

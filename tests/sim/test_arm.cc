@@ -123,6 +123,35 @@ TEST(ArmKinematics, JacobianMatchesFiniteDifferencesOfForwardKinematics) {
   }
 }
 
+// Issue 12: the arm-chain kinematics (the fast path) against mj_kinematics / mj_jac on the whole
+// world (the plain path): the same poses and Jacobians to rounding, the same IK solutions.
+TEST(ArmKinematics, ChainKinematicsAgreesWithMujocoOnTheWholeWorld) {
+  World w = empty_world();
+  IkParams plain_p;
+  plain_p.model_kinematics = true;
+  const ArmKinematics fast(w, GripperGeometry{}), plain(w, GripperGeometry{}, plain_p);
+  Rng r(9, 1);
+  for (int i = 0; i < 50; ++i) {
+    JointVector q;
+    for (int j = 0; j < 6; ++j) q[j] = -M_PI + 2 * M_PI * r.uniform();
+    const Eigen::Isometry3d A = fast.forward(q), B = plain.forward(q);
+    EXPECT_LT((A.translation() - B.translation()).norm(), 1e-12) << i;
+    EXPECT_LT((A.linear() - B.linear()).norm(), 1e-12) << i;
+    EXPECT_LT((fast.jacobian(q) - plain.jacobian(q)).norm(), 1e-12) << i;
+  }
+  const JointVector park = arm_joints(w);
+  int solved = 0;
+  for (int i = 0; i < 30; ++i) {
+    const Eigen::Isometry3d T = grasp_pose(r);
+    const auto a = fast.inverse(T, park), b = plain.inverse(T, park);
+    ASSERT_EQ(a.has_value(), b.has_value()) << i;
+    if (!a) continue;
+    ++solved;
+    EXPECT_LT((*a - *b).norm(), 1e-9) << i;
+  }
+  EXPECT_GE(solved, 20);
+}
+
 TEST(CostTerms, DirectionalManipulabilityAndArmConfigFollowTheirDefinitions) {
   // J_v = diag(1, 2, 3) (padded): hand speed along x per unit joint speed is 1, along z it is 3.
   Jacobian J = Jacobian::Zero();

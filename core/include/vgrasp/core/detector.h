@@ -33,6 +33,12 @@ struct DetectorParams {
   double lift = 0.10;             // m: ... and the pose lifted straight up after closing
   double min_tip_height = 0.003;  // m above the table: lower fingertips are infeasible (§3.1.6)
   double joint_limit_margin = 0.087;  // rad (5°) from a limit: infeasible (§3.1.6)
+  // vcloud and gpd-heuristic: test step VII's feasibility before step VI and score only the
+  // reachable survivors; the same grasp as the paper's order (VI, then VII), which `false` runs.
+  // Then `scored` counts reachable survivors and `classified_good` = `reachable` counts the
+  // positive reachable ones. gpd (the best score the arm can reach) keeps GPD's order: it must
+  // classify every candidate anyway.
+  bool reachability_first = true;
   void validate() const;
 };
 
@@ -51,7 +57,7 @@ struct DetectionStages {
   int after_keypoints = 0;  // step V, §3.1 (= candidates for the gpd detectors)
   int after_filters = 0;    // step V, §3.2: what reaches step VI (= candidates for gpd)
   int scored = 0;           // step VI: candidates the scorer looked at
-  int classified_good = 0;  // step VI: score > 0
+  int classified_good = 0;  // step VI: score > 0 among those scored
   int reachable = 0;        // IK for grasp and pre-grasp, within limits, above the table
   double seconds_perception = 0, seconds_images = 0, seconds_classifier = 0, seconds_selection = 0,
          seconds_total = 0;

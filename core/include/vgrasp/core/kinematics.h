@@ -28,6 +28,9 @@ class Kinematics {
   // Joint limits (rad); +-infinity for continuous joints.
   virtual JointVector lower() const = 0;
   virtual JointVector upper() const = 0;
+  // true when forward, jacobian and inverse may run on several threads at once (step VII then
+  // tests candidates on the pipeline's threads).
+  virtual bool concurrent() const { return false; }
 };
 
 // The two-finger hand is symmetric under a half turn about its approach axis, so a grasp can be

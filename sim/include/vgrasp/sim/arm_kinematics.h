@@ -18,10 +18,13 @@ struct IkParams {
   int max_iterations = 60;             // per start
   int starts = 8;                      // the current configuration, then fixed pseudo-random ones
   double damping = 0.02;               // lambda of damped least squares
+  // true: forward kinematics and Jacobian through mj_kinematics / mj_jac on the whole world (the
+  // plain path, kept to check the arm-chain one against); false: the arm's chain alone.
+  bool model_kinematics = false;
 };
 
 // Uses the World's model (which must outlive it) with its own mjData: it never moves the world.
-// Not thread-safe: one instance per thread.
+// Thread-safe unless IkParams::model_kinematics (then one instance per thread).
 class ArmKinematics final : public Kinematics {
  public:
   ArmKinematics(const World& world, const GripperGeometry& g, const IkParams& p = {});
@@ -32,6 +35,8 @@ class ArmKinematics final : public Kinematics {
                                      const JointVector& current) const override;
   JointVector lower() const override;
   JointVector upper() const override;
+  // The arm-chain path keeps no state between calls; the plain path writes its mjData.
+  bool concurrent() const override;
 
  private:
   struct Impl;
