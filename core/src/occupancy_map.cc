@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <thread>
 
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/error.h"
@@ -77,10 +78,18 @@ struct OccupancyMap::Impl {
     t.setClampingThresMin(p.clamp_min);
     t.setClampingThresMax(p.clamp_max);
   }
-  // Same rounding as OctoMap's coordToKey (floor(x / res)), without its +2^15 offset.
+  // Same rounding as OctoMap's coordToKey (floor(x / res)), without its +2^15 offset. The floor
+  // is the exact integer one (truncate, then step down for negative non-integers): without
+  // SSE4.1 std::floor is a libm call, and the v-cloud insertion does three per pattern point.
+  static int floor_int(double v) {
+    if (!(v > -2e9 && v < 2e9))
+      return v < 0 ? std::numeric_limits<int>::min() / 2
+                   : std::numeric_limits<int>::max() / 2;  // and NaN
+    const int i = static_cast<int>(v);
+    return i - (v < static_cast<double>(i));
+  }
   Eigen::Vector3i index(const Eigen::Vector3f& x) const {
-    return {static_cast<int>(std::floor(x.x() * inv)), static_cast<int>(std::floor(x.y() * inv)),
-            static_cast<int>(std::floor(x.z() * inv))};
+    return {floor_int(x.x() * inv), floor_int(x.y() * inv), floor_int(x.z() * inv)};
   }
   // Linear grid cell of an absolute index, or -1 outside.
   long cell(const Eigen::Vector3i& k) const {
@@ -186,7 +195,7 @@ OccupancyMap::OccupancyMap(const MapParams& p, const Workspace& ws) {
 OccupancyMap::~OccupancyMap() = default;
 
 FrameInsertStats OccupancyMap::insert_frame(const Frame& f, const Patterns& patterns, double d,
-                                            int max_gap) {
+                                            int max_gap, int threads) {
   validate(f, "frame '" + f.camera + "'");
   auto& I = *impl_;
   FrameInsertStats st;
@@ -199,10 +208,32 @@ FrameInsertStats OccupancyMap::insert_frame(const Frame& f, const Patterns& patt
       });
   if (st.cloud_points == 0)
     throw Error("frame '" + f.camera + "': no valid pixel falls inside the workspace crop");
-  for_each_vcloud_point(f, types, patterns, I.ws, [&](const Eigen::Vector3f& q) {
-    ++st.vcloud_points;
-    Impl::set(I.free_bits, I.cell(I.index(q)));
-  });
+  // The v-cloud's pattern points (millions per frame) on `threads` threads over blocks of rows,
+  // each into its own bitmap; OR-ing them gives the same set whatever the split.
+  threads = std::clamp(threads, 1, 8);
+  std::vector<std::vector<uint64_t>> extra(static_cast<size_t>(threads - 1));
+  std::vector<size_t> counted(static_cast<size_t>(threads), 0);
+  auto rows = [&](int k) {
+    std::vector<uint64_t>& bits = k == 0 ? I.free_bits : extra[static_cast<size_t>(k - 1)];
+    if (k > 0) bits.assign(I.free_bits.size(), 0);
+    size_t n = 0;
+    const int H = f.K.height;
+    for_each_vcloud_point_in_rows(f, types, patterns, I.ws, H * k / threads, H * (k + 1) / threads,
+                                  [&](const Eigen::Vector3f& q) {
+                                    ++n;
+                                    Impl::set(bits, I.cell(I.index(q)));
+                                  });
+    counted[static_cast<size_t>(k)] = n;
+  };
+  {
+    std::vector<std::thread> pool;
+    for (int k = 1; k < threads; ++k) pool.emplace_back(rows, k);
+    rows(0);
+    for (auto& t : pool) t.join();
+  }
+  for (const auto& bits : extra)
+    for (size_t w = 0; w < bits.size(); ++w) I.free_bits[w] |= bits[w];
+  for (size_t n : counted) st.vcloud_points += n;
   I.commit(&st);
   return st;
 }

@@ -36,7 +36,8 @@ PerceptionResult perceive(const std::vector<Frame>& frames, const PerceptionPara
   const Patterns pats = make_patterns(p.vcloud.r, p.vcloud.l);
   std::vector<Eigen::Vector3d> views;
   for (const auto& f : frames) {
-    const FrameInsertStats st = res.map->insert_frame(f, pats, p.vcloud.d, p.max_gap);
+    const FrameInsertStats st =
+        res.map->insert_frame(f, pats, p.vcloud.d, p.max_gap, p.candidates.threads);
     rep.cloud_points += st.cloud_points;
     rep.vcloud_points += st.vcloud_points;
     views.push_back(f.T_world_cam.translation());

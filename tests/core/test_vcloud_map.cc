@@ -2,9 +2,11 @@
 // against geometry known by construction.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <set>
 
 #include "synthetic.h"
 #include "vgrasp/core/completeness.h"
@@ -219,4 +221,58 @@ TEST_F(BoxScene, MapExportsToOctoMapBinaryAndRejectsBadInput) {
   std::fill(blank.depth.begin(), blank.depth.end(), std::numeric_limits<float>::quiet_NaN());
   EXPECT_THROW(m.insert_frame(blank, pats, kDefaultDepthThreshold), Error);
   EXPECT_THROW(OccupancyMap(MapParams{}, Workspace{}), Error);
+}
+
+// Issue 12: the fast insertion (exact integer floor, the surface line's three multiplications,
+// rows on threads) builds the map that the definition gives: every pattern point R_i q + p of
+// every typed pixel, rounded with std::floor, one miss per voxel, hits winning; for any thread
+// count. The expected voxel sets are built here from the definition, not from the map's code.
+TEST_F(BoxScene, FastInsertionGivesTheMapOfTheDefinitionForAnyThreadCount) {
+  const Frame f = cam(0);
+  const std::vector<PointType> types = classify_points(f, kDefaultDepthThreshold, kDefaultMaxGap);
+  const double res = r;
+  auto key = [&](const Eigen::Vector3f& p) {
+    return std::array<int, 3>{static_cast<int>(std::floor(p.x() * (1.0 / res))),
+                              static_cast<int>(std::floor(p.y() * (1.0 / res))),
+                              static_cast<int>(std::floor(p.z() * (1.0 / res)))};
+  };
+  std::set<std::array<int, 3>> occ, fre;
+  const Eigen::Matrix3f R_wc = f.T_world_cam.linear().cast<float>();
+  const Eigen::Vector3f t_wc = f.T_world_cam.translation().cast<float>();
+  for (int v = 0; v < f.K.height; ++v)
+    for (int u = 0; u < f.K.width; ++u) {
+      const size_t i = static_cast<size_t>(v) * f.K.width + u;
+      if (types[i] == PointType::Invalid || types[i] == PointType::Noise) continue;
+      const float z = f.depth[i];
+      const Eigen::Vector3f pc(static_cast<float>((u - f.K.cx) / f.K.fx) * z,
+                               static_cast<float>((v - f.K.cy) / f.K.fy) * z, z);
+      const Eigen::Vector3f pw = R_wc * pc + t_wc;
+      if (!ws.contains(pw)) continue;
+      occ.insert(key(pw));
+      const Eigen::Matrix3f R = R_wc * point_frame(pc);
+      for (const auto& q : pats[types[i]]) fre.insert(key(Eigen::Vector3f(pw + R * q)));
+    }
+  ASSERT_GT(occ.size(), 1000u);
+  ASSERT_GT(fre.size(), occ.size());
+  const auto lo_k = key(ws.min.cast<float>()), hi_k = key(ws.max.cast<float>());
+  const Eigen::Vector3i lo(lo_k[0], lo_k[1], lo_k[2]);
+  for (int threads : {1, 2, 3}) {
+    OccupancyMap m(MapParams{}, ws);
+    m.insert_frame(f, pats, kDefaultDepthThreshold, kDefaultMaxGap, threads);
+    size_t wrong = 0, n_occ = 0, n_free = 0;
+    for (int x = lo.x(); x <= hi_k[0]; ++x)
+      for (int y = lo.y(); y <= hi_k[1]; ++y)
+        for (int zz = lo.z(); zz <= hi_k[2]; ++zz) {
+          const std::array<int, 3> k{x, y, zz};
+          using S = OccupancyMap::State;
+          const S want = occ.count(k) ? S::Occupied : fre.count(k) ? S::Free : S::Unknown;
+          const S got = m.state_at(Eigen::Vector3i(x, y, zz));
+          wrong += got != want;
+          n_occ += got == S::Occupied;
+          n_free += got == S::Free;
+        }
+    EXPECT_EQ(wrong, 0u) << threads << " threads";
+    EXPECT_GT(n_occ, 1000u);
+    EXPECT_GT(n_free, n_occ);
+  }
 }

@@ -71,9 +71,10 @@ class OccupancyMap {
   OccupancyMap(const OccupancyMap&) = delete;
   OccupancyMap& operator=(const OccupancyMap&) = delete;
 
-  // Steps II + III for one frame: types its pixels, generates its v-cloud, updates the map.
+  // Steps II + III for one frame: types its pixels, generates its v-cloud, updates the map. The
+  // v-cloud is generated on `threads` threads; the map is the same for any count.
   FrameInsertStats insert_frame(const Frame& f, const Patterns& patterns, double depth_threshold,
-                                int max_gap = kDefaultMaxGap);
+                                int max_gap = kDefaultMaxGap, int threads = 2);
   // The same update from explicit point lists (world frame), as one frame.
   void insert(const std::vector<Eigen::Vector3f>& occupied,
               const std::vector<Eigen::Vector3f>& free);

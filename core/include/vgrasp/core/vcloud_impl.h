@@ -17,12 +17,12 @@ inline Eigen::Matrix3f point_frame(const Eigen::Vector3f& p_cam) {
 }
 
 template <typename Visit>
-void for_each_typed_point(const Frame& f, const std::vector<PointType>& types, const Workspace& ws,
-                          Visit&& visit) {
+void for_each_typed_point_in_rows(const Frame& f, const std::vector<PointType>& types,
+                                  const Workspace& ws, int v0, int v1, Visit&& visit) {
   const auto& K = f.K;
   const Eigen::Matrix3f R_wc = f.T_world_cam.linear().cast<float>();
   const Eigen::Vector3f t_wc = f.T_world_cam.translation().cast<float>();
-  for (int v = 0; v < K.height; ++v)
+  for (int v = v0; v < v1; ++v)
     for (int u = 0; u < K.width; ++u) {
       const size_t i = static_cast<size_t>(v) * K.width + u;
       const PointType t = types[i];
@@ -37,14 +37,37 @@ void for_each_typed_point(const Frame& f, const std::vector<PointType>& types, c
 }
 
 template <typename Visit>
+void for_each_typed_point(const Frame& f, const std::vector<PointType>& types, const Workspace& ws,
+                          Visit&& visit) {
+  for_each_typed_point_in_rows(f, types, ws, 0, f.K.height, visit);
+}
+
+template <typename Visit>
+void for_each_vcloud_point_in_rows(const Frame& f, const std::vector<PointType>& types,
+                                   const Patterns& pats, const Workspace& ws, int v0, int v1,
+                                   Visit&& visit) {
+  for_each_typed_point_in_rows(f, types, ws, v0, v1,
+                               [&](const Eigen::Vector3f& pw, const Eigen::Vector3f& pc,
+                                   PointType t, const Eigen::Matrix3f& R_wc) {
+                                 const Eigen::Matrix3f R =
+                                     R_wc * point_frame(pc);  // Σ_i in the world
+                                 if (t == PointType::Surface) {
+                                   // The short line along the ray: R * (0, 0, z) is R.col(2) * z
+                                   // exactly (the other two products are zeros), three
+                                   // multiplications instead of nine.
+                                   const Eigen::Vector3f axis = R.col(2);
+                                   for (const auto& q : pats[t])
+                                     visit(Eigen::Vector3f(pw + axis * q.z()));
+                                   return;
+                                 }
+                                 for (const auto& q : pats[t]) visit(Eigen::Vector3f(pw + R * q));
+                               });
+}
+
+template <typename Visit>
 void for_each_vcloud_point(const Frame& f, const std::vector<PointType>& types,
                            const Patterns& pats, const Workspace& ws, Visit&& visit) {
-  for_each_typed_point(f, types, ws,
-                       [&](const Eigen::Vector3f& pw, const Eigen::Vector3f& pc, PointType t,
-                           const Eigen::Matrix3f& R_wc) {
-                         const Eigen::Matrix3f R = R_wc * point_frame(pc);  // Σ_i in the world
-                         for (const auto& q : pats[t]) visit(Eigen::Vector3f(pw + R * q));
-                       });
+  for_each_vcloud_point_in_rows(f, types, pats, ws, 0, f.K.height, visit);
 }
 
 }  // namespace vgrasp
