@@ -281,7 +281,28 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
     r.slip = (T_hand_obj1.translation() - T_hand_obj0.translation()).norm();
   }
   arm.gripper_to(0.0, p.open_time, held ? *q_drop : in.back(), none);
-  if (held) {
+  if (p.kinematic_return) {
+    if (held) {
+      // Wait at the drop pose until the released object rests (in the box, on its rim or on the
+      // floor), at least settle_time.
+      const int n_rest = std::max(1, static_cast<int>(std::ceil(p.rest_time / m->opt.timestep)));
+      const int n_min = static_cast<int>(std::ceil(p.settle_time / m->opt.timestep));
+      const int n_max = static_cast<int>(std::ceil(p.max_rest_wait / m->opt.timestep));
+      int calm = 0;
+      for (int k = 0; k < n_max && !(k >= n_min && calm >= n_rest); ++k) {
+        arm.step(*q_drop, JointVector::Zero(), none);
+        const mjtNum* v = d->qvel + held->qvel_adr;
+        const double lin = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]),
+                     ang = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5]);
+        calm = lin < p.rest_speed && ang < 10 * p.rest_speed ? calm + 1 : 0;
+      }
+    } else {
+      // Back out along the approach (the fingers may still drag something), then home.
+      std::vector<JointVector> out(in.rbegin(), in.rend());
+      arm.follow(out, approach_seg, 0.0, none);
+    }
+    set_arm_joints(world, q_park);
+  } else if (held) {
     arm.follow(to_park->waypoints, p.joint_speed, p.settle_time, none);
   } else {
     // Back out along the approach, then home.

@@ -9,6 +9,7 @@
 #include "vgrasp/core/detector.h"
 #include "vgrasp/sim/arm_kinematics.h"
 #include "vgrasp/sim/egl_context.h"
+#include "vgrasp/sim/grasp_execution.h"
 #include "vgrasp/sim/sim_backend.h"
 #include "vgrasp/sim/world.h"
 
@@ -66,4 +67,59 @@ TEST(FastPaths, ChooseTheSameGraspAsThePaperOrderWithMujocoKinematics) {
     }
   EXPECT_EQ(compared, 12);
   EXPECT_GE(chosen, 8);  // most rounds give a grasp; the comparison must not be vacuous
+}
+
+// The kinematic return (ExecutionParams::kinematic_return): the attempt ends with the same outcome,
+// the same held object, and the objects left on the field where the simulated return leaves them
+// (to 1 mm but for creep of a rocking cylinder): the way home moves nothing. Nine detected grasps
+// in full scenes (those the planner accepts), executed from the same world state both ways.
+TEST(FastPaths, KinematicReturnKeepsOutcomesAndTheFieldAsTheSimulatedReturn) {
+  const std::string root = VGRASP_SOURCE_DIR;
+  const GraspClassifier clf(root + "/models/classifier/lenet_15ch.onnx", 15, 60, 2);
+  const DetectorParams dp;
+  const ClassifierScorer scorer(clf, dp.perception.gripper);
+  const Detector det(DetectorKind::VCloud, dp, scorer);
+  EglContext egl;
+  int executed = 0, held = 0, beyond_1mm = 0;
+  for (const char* scene : {"steps", "pillars", "tabletop"})
+    for (uint64_t seed : {330, 331, 332}) {
+      SceneConfig cfg = load_scene(root + "/scenes/" + scene + ".yaml");
+      use_cameras(cfg, 1);
+      const ObjectPool pool = load_pool(cfg.pool_file);
+      World a(cfg, pool, seed), b(cfg, pool, seed);
+      SimBackend be(a, egl);
+      Rng rng(seed, 5);
+      const Detection d = det.detect(be.observe().frames, be.kinematics(), be.joints(), rng);
+      if (!d.best) continue;
+      ExecutionParams fast, plain;
+      plain.kinematic_return = false;
+      const GripperGeometry g;
+      const ExecutionResult x = execute_grasp(a, d.best->candidate.T_world_hand, g, 7, fast);
+      const ExecutionResult y = execute_grasp(b, d.best->candidate.T_world_hand, g, 7, plain);
+      const std::string where = std::string(scene) + " seed " + std::to_string(seed);
+      EXPECT_EQ(x.outcome == ExecutionOutcome::PlanningFailure,
+                y.outcome == ExecutionOutcome::PlanningFailure)
+          << where;
+      if (x.outcome == ExecutionOutcome::PlanningFailure) continue;  // the arm never moved
+      ++executed;
+      held += x.held != 0;
+      EXPECT_EQ(outcome_name(x.outcome), std::string(outcome_name(y.outcome))) << where;
+      EXPECT_EQ(x.held, y.held) << where;
+      EXPECT_LT(x.sim_time, y.sim_time) << where;
+      for (size_t i = 0; i < a.objects().size(); ++i) {
+        const PlacedObject &oa = a.objects()[i], &ob = b.objects()[i];
+        if (static_cast<int>(i) + 1 == x.held) continue;  // dropped: where it lands may differ
+        const double moved =
+            (a.object_pose(oa).translation() - b.object_pose(ob).translation()).norm();
+        EXPECT_LT(moved, 0.005) << where << " object " << oa.name;
+        beyond_1mm += moved > 0.001;
+      }
+      const JointVector qa = arm_joints(a), qb = arm_joints(b);
+      EXPECT_LT((qa - qb).cwiseAbs().maxCoeff(), 0.02) << where;  // both at the park pose
+    }
+  EXPECT_GE(executed, 5);
+  EXPECT_GE(held, 3);
+  // Measured when written: one object of ~70 (a lying cylinder, which MuJoCo's single-point
+  // cylinder contacts let rock) crept 2.4 mm during the 3-4 s the simulated return adds.
+  EXPECT_LE(beyond_1mm, 2);
 }

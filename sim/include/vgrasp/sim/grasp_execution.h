@@ -27,15 +27,24 @@ enum class ExecutionOutcome {
 const char* outcome_name(ExecutionOutcome o);  // "success", "planning failure", ...
 
 struct ExecutionParams {
-  double pregrasp = 0.06;         // m back along the approach (the thesis's pre-grasp; VGN 5 cm)
-  double joint_speed = 0.7;       // rad/s, fastest joint in transit (Mico2: ~0.8 rad/s, facts §1)
-  double approach_speed = 0.05;   // m/s along the approach and the lift
-  double close_time = 0.8;        // s
-  double close_ctrl = 1.45;       // rad, the gripper command when closed (range 0..1.51)
-  double lift = 0.10;             // m straight up after closing
-  double drop_height = 0.08;      // m of the palm above the box rim (fingertips 2 cm above it)
-  double open_time = 0.6;         // s with the fingers opening over the box
-  double settle_time = 0.4;       // s after release before judging
+  double pregrasp = 0.06;        // m back along the approach (the thesis's pre-grasp; VGN 5 cm)
+  double joint_speed = 0.7;      // rad/s, fastest joint in transit (Mico2: ~0.8 rad/s, facts §1)
+  double approach_speed = 0.05;  // m/s along the approach and the lift
+  double close_time = 0.8;       // s
+  double close_ctrl = 1.45;      // rad, the gripper command when closed (range 0..1.51)
+  double lift = 0.10;            // m straight up after closing
+  double drop_height = 0.08;     // m of the palm above the box rim (fingertips 2 cm above it)
+  double open_time = 0.6;        // s with the fingers opening over the box
+  double settle_time = 0.4;      // s after release before judging
+  // true: once the fingers have opened, the arm holds still until the released object rests
+  // (speed below rest_speed for rest_time, at most max_rest_wait), the outcome is judged, and the
+  // arm is put back at the park pose without simulating the way home (its path was planned
+  // collision-free; nothing on the field moves meanwhile). false: the return is simulated
+  // (the plain path; issue 12 measures both). Likewise after backing out of a failed grasp.
+  bool kinematic_return = true;
+  double rest_speed = 0.01;       // m/s (and rad/s / 10) of the released object counted as at rest
+  double rest_time = 0.1;         // s
+  double max_rest_wait = 2.0;     // s
   double push_tolerance = 0.005;  // m the target may move before closing (pads grazing it)
   double penetration = 0.001;     // m of robot/world overlap that counts as a collision
   PlannerParams planner;
