@@ -81,18 +81,19 @@ int main(int argc, char** argv) {
   sim::EglContext egl;
   std::printf(
       "vgrasp detection benchmark: N = %d hand poses, %d rounds (seeds 300..) per setting, "
-      "medians (seconds; I-V = map + normals + search + filters)\n\n",
+      "medians (seconds; I-V = map + normals + search + filters; counts: collision-free hands, "
+      "step V survivors, images classified, positive, positive and reachable)\n\n",
       dp.perception.candidates.num_candidates, reps);
-  std::printf("%-9s %4s %-14s %7s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %6s %6s\n", "scene",
+  std::printf("%-9s %4s %-14s %7s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %6s %6s %6s\n", "scene",
               "cams", "detector", "total", "I-V", "map", "normals", "search", "filters", "images",
-              "clf", "VII", "cand", "to clf", "good", "reach");
+              "clf", "VII", "cand", "step V", "scored", "good", "reach");
   std::vector<double> exec_wall, exec_sim;
   for (const std::string& name : scenes)
     for (int cams : cam_counts) {
       sim::SceneConfig cfg = sim::load_scene(root + "/scenes/" + name + ".yaml");
       sim::use_cameras(cfg, cams);
       const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
-      constexpr int kCols = 13;
+      constexpr int kCols = 14;
       std::map<int, std::vector<double>> col[kCols];
       for (int i = 0; i < reps; ++i) {
         sim::World world(cfg, pool, static_cast<uint64_t>(300 + i));
@@ -115,6 +116,7 @@ int main(int argc, char** argv) {
                                    s.seconds_selection,
                                    double(s.candidates),
                                    double(s.after_filters),
+                                   double(s.scored),
                                    double(s.classified_good),
                                    double(s.reachable)};
           for (int c = 0; c < kCols; ++c) col[c][k].push_back(v[c]);
