@@ -162,6 +162,34 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     st.seconds_images = ss.seconds_images;
     st.seconds_classifier = ss.seconds_images > 0 ? ss.seconds_scoring : seconds;
   };
+  // The reachable ones of `cs`, in order, with their IK.
+  auto reachable_of = [&](const std::vector<GraspCandidate>& cs, std::vector<GraspCandidate>& ok,
+                          std::vector<GraspIk>& iks) {
+    const auto all = feasible_all(cs);
+    for (size_t i = 0; i < all.size(); ++i)
+      if (all[i]) {
+        ok.push_back(cs[i]);
+        iks.push_back(*all[i]);
+      }
+  };
+  // The ones scoring > 0 (paper §2.1 VI), in order, carrying their score.
+  auto positives_of = [](const std::vector<GraspCandidate>& c, const std::vector<GraspIk>& iks,
+                         const std::vector<float>& scores, std::vector<GraspCandidate>& good,
+                         std::vector<GraspIk>& good_iks) {
+    for (size_t i = 0; i < c.size(); ++i)
+      if (scores[i] > 0.f) {
+        good.push_back(c[i]);
+        good.back().score = scores[i];
+        good_iks.push_back(iks[i]);
+      }
+  };
+  // The detector's ranking over `c`; the first maximum is selected (ties keep the given order).
+  auto choose = [&](const std::vector<GraspCandidate>& c, const std::vector<GraspIk>& iks) {
+    std::vector<CostTerms> terms;
+    const std::vector<double> v = rank(c, iks, terms);
+    const size_t b = static_cast<size_t>(std::max_element(v.begin(), v.end()) - v.begin());
+    select(c[b], iks[b], v[b], terms[b]);
+  };
 
   if (scorer.max_positives() > 0) {
     // A costly scorer (the physics oracle): reachability first, then the survivors are scored in
@@ -170,13 +198,8 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     auto t = clk::now();
     std::vector<GraspCandidate> ok;
     std::vector<GraspIk> iks;
-    const auto all = feasible_all(res.survivors);
-    for (size_t i = 0; i < all.size(); ++i)
-      if (all[i]) {
-        ok.push_back(res.survivors[i]);
-        ok.back().score = 1.f;  // the score term is left out of the first ranking
-        iks.push_back(*all[i]);
-      }
+    reachable_of(res.survivors, ok, iks);
+    for (auto& c : ok) c.score = 1.f;  // the score term is left out of the first ranking
     st.reachable = static_cast<int>(ok.size());
     if (ok.empty()) {
       st.seconds_selection = since(t);
@@ -188,8 +211,11 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return v0[a] > v0[b]; });
     std::vector<GraspCandidate> ranked;
-    ranked.reserve(ok.size());
-    for (size_t i : order) ranked.push_back(ok[i]);
+    std::vector<GraspIk> ranked_iks;
+    for (size_t i : order) {
+      ranked.push_back(ok[i]);
+      ranked_iks.push_back(iks[i]);
+    }
     st.seconds_selection = since(t);
     t = clk::now();
     ScorerStats ss;
@@ -198,18 +224,10 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     t = clk::now();
     std::vector<GraspCandidate> good;
     std::vector<GraspIk> good_iks;
-    for (size_t k = 0; k < ranked.size(); ++k)
-      if (scores[k] > 0.f) {
-        good.push_back(ranked[k]);
-        good.back().score = scores[k];
-        good_iks.push_back(iks[order[k]]);
-      }
+    positives_of(ranked, ranked_iks, scores, good, good_iks);
     st.classified_good = static_cast<int>(good.size());
     if (good.empty()) return finish("classifier");
-    const std::vector<double> v = rank(good, good_iks, terms);
-    // Ties (all gpd scores equal) keep the ranking's order: the first maximum.
-    const size_t b = static_cast<size_t>(std::max_element(v.begin(), v.end()) - v.begin());
-    select(good[b], good_iks[b], v[b], terms[b]);
+    choose(good, good_iks);  // ties (all gpd scores equal) keep the ranking's order
     st.seconds_selection += since(t);
     return finish("");
   }
@@ -223,12 +241,7 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     // maximum is the same candidate (tests/sim/test_fast_paths.cc).
     std::vector<GraspCandidate> ok;
     std::vector<GraspIk> iks;
-    const auto all = feasible_all(res.survivors);
-    for (size_t i = 0; i < all.size(); ++i)
-      if (all[i]) {
-        ok.push_back(res.survivors[i]);
-        iks.push_back(*all[i]);
-      }
+    reachable_of(res.survivors, ok, iks);
     st.seconds_selection = since(t);
     if (ok.empty()) return finish("reachability");
     t = clk::now();
@@ -238,19 +251,10 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     t = clk::now();
     std::vector<GraspCandidate> good;
     std::vector<GraspIk> good_iks;
-    for (size_t i = 0; i < ok.size(); ++i)
-      if (scores[i] > 0.f) {
-        good.push_back(ok[i]);
-        good.back().score = scores[i];
-        good_iks.push_back(iks[i]);
-      }
+    positives_of(ok, iks, scores, good, good_iks);
     st.classified_good = st.reachable = static_cast<int>(good.size());
     if (good.empty()) return finish("classifier");
-    std::vector<CostTerms> terms;
-    const std::vector<double> value = rank(good, good_iks, terms);
-    const size_t b =
-        static_cast<size_t>(std::max_element(value.begin(), value.end()) - value.begin());
-    select(good[b], good_iks[b], value[b], terms[b]);
+    choose(good, good_iks);
     st.seconds_selection += since(t);
     return finish("");
   }
@@ -286,19 +290,9 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
   } else {
     std::vector<GraspCandidate> ok;
     std::vector<GraspIk> iks;
-    for (const auto& c : good)
-      if (const auto ik = feasible(c)) {
-        ok.push_back(c);
-        iks.push_back(*ik);
-      }
+    reachable_of(good, ok, iks);
     st.reachable = static_cast<int>(ok.size());
-    if (!ok.empty()) {
-      std::vector<CostTerms> terms;
-      const std::vector<double> value = rank(ok, iks, terms);
-      const size_t b =
-          static_cast<size_t>(std::max_element(value.begin(), value.end()) - value.begin());
-      select(ok[b], iks[b], value[b], terms[b]);
-    }
+    if (!ok.empty()) choose(ok, iks);
   }
   st.seconds_selection = since(t);
   if (!out.best) return finish("reachability");
