@@ -236,9 +236,9 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
   if (p_.reachability_first && kind_ != DetectorKind::Gpd) {
     // Eq. 2 and the thesis heuristic rank every candidate that is both classifier-positive and
     // reachable, so the order of the two tests does not change the choice: the feasibility test
-    // (~0.5 ms of IK per candidate) goes first and the classifier (~2 ms per image) sees only
-    // reachable survivors. Filtering keeps the order, the ranking gets the same list, the first
-    // maximum is the same candidate (tests/sim/test_fast_paths.cc).
+    // (~1 ms of IK per candidate and core) goes first and the classifier (~2 ms per image) sees
+    // only reachable survivors. Filtering keeps the order, the ranking gets the same list, the
+    // first maximum is the same candidate (tests/sim/test_fast_paths.cc).
     std::vector<GraspCandidate> ok;
     std::vector<GraspIk> iks;
     reachable_of(res.survivors, ok, iks);
