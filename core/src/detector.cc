@@ -190,6 +190,23 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     const size_t b = static_cast<size_t>(std::max_element(v.begin(), v.end()) - v.begin());
     select(c[b], iks[b], v[b], terms[b]);
   };
+  // Step VI on reachable candidates (with their IK), then the choice among the positive ones.
+  auto score_and_choose = [&](const std::vector<GraspCandidate>& c,
+                              const std::vector<GraspIk>& iks) {
+    auto t = clk::now();
+    ScorerStats ss;
+    const std::vector<float> scores = scorer.score(c, res, &ss);
+    note_scoring(ss, since(t));
+    t = clk::now();
+    std::vector<GraspCandidate> good;
+    std::vector<GraspIk> good_iks;
+    positives_of(c, iks, scores, good, good_iks);
+    st.classified_good = static_cast<int>(good.size());
+    if (good.empty()) return finish("classifier");
+    choose(good, good_iks);  // ties (all gpd scores equal) keep the given order
+    st.seconds_selection += since(t);
+    return finish("");
+  };
 
   if (scorer.max_positives() > 0) {
     // A costly scorer (the physics oracle): reachability first, then the survivors are scored in
@@ -217,19 +234,7 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
       ranked_iks.push_back(iks[i]);
     }
     st.seconds_selection = since(t);
-    t = clk::now();
-    ScorerStats ss;
-    const std::vector<float> scores = scorer.score(ranked, res, &ss);
-    note_scoring(ss, since(t));
-    t = clk::now();
-    std::vector<GraspCandidate> good;
-    std::vector<GraspIk> good_iks;
-    positives_of(ranked, ranked_iks, scores, good, good_iks);
-    st.classified_good = static_cast<int>(good.size());
-    if (good.empty()) return finish("classifier");
-    choose(good, good_iks);  // ties (all gpd scores equal) keep the ranking's order
-    st.seconds_selection += since(t);
-    return finish("");
+    return score_and_choose(ranked, ranked_iks);
   }
 
   auto t = clk::now();
@@ -244,19 +249,9 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     reachable_of(res.survivors, ok, iks);
     st.seconds_selection = since(t);
     if (ok.empty()) return finish("reachability");
-    t = clk::now();
-    ScorerStats ss;
-    const std::vector<float> scores = scorer.score(ok, res, &ss);
-    note_scoring(ss, since(t));
-    t = clk::now();
-    std::vector<GraspCandidate> good;
-    std::vector<GraspIk> good_iks;
-    positives_of(ok, iks, scores, good, good_iks);
-    st.classified_good = st.reachable = static_cast<int>(good.size());
-    if (good.empty()) return finish("classifier");
-    choose(good, good_iks);
-    st.seconds_selection += since(t);
-    return finish("");
+    Detection d = score_and_choose(ok, iks);
+    d.stages.reachable = d.stages.classified_good;  // positive and reachable
+    return d;
   }
 
   // Step VI: score every survivor; keep scores > 0 (paper §2.1 VI).
