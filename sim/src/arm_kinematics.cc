@@ -73,7 +73,7 @@ Eigen::Isometry3d end_effector_in_hand(const World& world, const GripperGeometry
 // kinematics and the Jacobian of the arm alone then cost six rotations, where mj_kinematics walks
 // every body of the world (field, box, ten objects) and mj_jac needs mj_comPos too: step VII's
 // IK spends its time there (bench/BENCHMARKS.md, issue 12). The same operations as MuJoCo's, in
-// the same order up to rounding; tests/sim/test_kinematics_chain.cc compares the two.
+// the same order up to rounding; tests/sim/test_arm.cc (ChainKinematicsAgreesWith...) compares.
 struct ArmChain {
   struct Link {
     Eigen::Vector3d pos;     // body_pos: origin in the parent body's frame
@@ -85,7 +85,7 @@ struct ArmChain {
   Eigen::Isometry3d T_world_root;  // the fixed pose of the first chain body's parent
   std::vector<Link> links;         // root side first, link_6 last
 
-  // T_world_link6 and, if J != nullptr, the world anchors and axes of the six hinges.
+  // T_world_link6 and, if anchors != nullptr, the world anchors and axes of the six hinges.
   Eigen::Isometry3d forward(const JointVector& q, Eigen::Vector3d* anchors,
                             Eigen::Vector3d* axes) const {
     Eigen::Quaterniond R(T_world_root.linear());
