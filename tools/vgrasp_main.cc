@@ -110,6 +110,9 @@ board: [--board SPEC] [--ppm PIXELS_PER_METRE (default 4000)] --out FILE.png
 
 training-data: rounds of all backgrounds with 1 and 2 cameras -> grasp images + labels (HDF5)
   --rounds K --per-round M --out FILE.h5 [--seed S >= 100000] [--candidates N] [--geometric-only]
+  [--skip-background] (no samples on the empty field's surface) [--dilate] (GPD-style image fill)
+  [--label-v4] (the issue-4 physics label: no approach sweep, no carry, any held object)
+  [--carry-time S] (s of the physics label's carry to the box; 0: lift only)  (default 1.5)
   --jobs J            worker processes over rounds (same file for any J)  (default 1)
 
 perception-report: steps I-V on every background x 1 and 2 cameras; prints a Markdown table
@@ -122,7 +125,8 @@ struct Args {
   int cameras = 0;
   bool noise = true, reference = false;
   int candidates = 2000, rounds = 5, per_round = 40, jobs = 1, oracle_k = 1;
-  bool geometric_only = false;
+  bool geometric_only = false, dilate = false, label_v4 = false;
+  double carry_time = 1.5;
   double completeness_height = 0.1;
   std::vector<std::string> objects;
   std::vector<std::string> backgrounds{"steps"}, detectors{"vcloud", "gpd"};
@@ -261,7 +265,15 @@ Args parse(int argc, char** argv) {
       a.assume_yes = true;
     else if (k == "--skip-background")
       a.skip_background = true;
-    else if (k == "--image")
+    else if (k == "--dilate")
+      a.dilate = true;
+    else if (k == "--label-v4")
+      a.label_v4 = true;
+    else if (k == "--carry-time") {
+      a.carry_time = std::stod(val());
+      if (!(a.carry_time >= 0 && a.carry_time <= 10))
+        throw Error("--carry-time: expected seconds in [0, 10]");
+    } else if (k == "--image")
       a.image = val();
     else if (k == "--intrinsics")
       a.intrinsics = val();
@@ -544,6 +556,16 @@ int cmd_training_data(const Args& a) {
   p.candidates = a.candidates;
   p.physics = !a.geometric_only;
   p.jobs = a.jobs;
+  p.skip_background = a.skip_background;
+  p.image.dilate = a.dilate;
+  p.physics_params.carry = a.carry_time > 0;
+  p.physics_params.carry_time = a.carry_time;
+  if (a.label_v4) {
+    p.physics_params.sweep_poses = 0;
+    p.physics_params.carry = false;
+    p.physics_params.aimed_only = false;
+    p.geometric_params.sweep_poses = 0;
+  }
   const std::string out = a.out == "out/render" ? "out/training.h5" : a.out;
   fs::create_directories(fs::path(out).parent_path().empty() ? fs::path(".")
                                                              : fs::path(out).parent_path());

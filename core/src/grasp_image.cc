@@ -149,6 +149,30 @@ GraspImage GraspImageMaker::make(const GraspCandidate& c) const {
         }
         if (p_.channels == 15 && a[6] > 0) out(4) = a[5] / a[6];
       }
+  if (p_.dilate) {
+    // The point channels (|n| and depth) of each empty pixel get the mean of their occupied
+    // 3 x 3 neighbours' values; the shadow channel is already splatted per voxel footprint.
+    const int point_channels = p_.channels == 15 ? 4 : 3;
+    const std::vector<float> before = img.data;
+    for (int proj = 0; proj < projections; ++proj)
+      for (int row = 0; row < N; ++row)
+        for (int col = 0; col < N; ++col) {
+          if (cell(proj, row, col)[4] > 0) continue;
+          float sum[4] = {0, 0, 0, 0};
+          int n = 0;
+          for (int dr = -1; dr <= 1; ++dr)
+            for (int dc = -1; dc <= 1; ++dc) {
+              const int rr = row + dr, cc = col + dc;
+              if (rr < 0 || rr >= N || cc < 0 || cc >= N || cell(proj, rr, cc)[4] <= 0) continue;
+              ++n;
+              for (int k = 0; k < point_channels; ++k)
+                sum[k] += before[(static_cast<size_t>(proj * 5 + k) * N + rr) * N + cc];
+            }
+          if (n == 0) continue;
+          for (int k = 0; k < point_channels; ++k)
+            img.data[(static_cast<size_t>(proj * 5 + k) * N + row) * N + col] = sum[k] / n;
+        }
+  }
   return img;
 }
 

@@ -7,6 +7,7 @@
 #include "finger_contacts.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/sim/arm_kinematics.h"
+#include "vgrasp/sim/physics_label.h"
 
 namespace vgrasp::sim {
 
@@ -195,18 +196,7 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
   ExecutionResult r;
   const ArmKinematics kin(world, g);
   const JointVector q_park = arm_joints(world);
-  const Eigen::Vector3d centre =
-      T_world_hand.translation() + 0.5 * g.depth * T_world_hand.linear().col(0);
-  {
-    double best = 0.08;  // an object centre farther than this from the grasp centre is no target
-    for (const auto& o : world.objects()) {
-      const double dist = (world.object_pose(o).translation() - centre).norm();
-      if (dist < best) {
-        best = dist;
-        r.target = o.id;
-      }
-    }
-  }
+  r.target = grasp_target(world, T_world_hand, g);
   // --- Plan everything before the arm moves.
   const GraspPlan plan = plan_grasp(world, kin, T_world_hand, q_park, r.target, seed, p);
   if (!plan.failure.empty()) {

@@ -141,7 +141,7 @@ void sample_surface(const ObjectSpec& spec, const Eigen::Isometry3d& T_world_obj
 }
 
 bool geometric_label(const GraspCandidate& c, const SurfaceSamples& truth, const GripperGeometry& g,
-                     const GeometricLabelParams& p) {
+                     const GeometricLabelParams& p, int target) {
   const Eigen::Isometry3d T_hand_world = c.T_world_hand.inverse();
   std::vector<Eigen::Vector3f> in_hand;
   in_hand.reserve(truth.points.size());
@@ -149,6 +149,11 @@ bool geometric_label(const GraspCandidate& c, const SurfaceSamples& truth, const
     in_hand.push_back((T_hand_world * q.cast<double>()).cast<float>());
   const HandCheck h = check_hand(in_hand, g, p.palm_thickness);
   if (h.collides || h.closing == 0) return false;
+  // Back along the approach the hand is at x0 = -t in its final frame.
+  for (int k = 1; k <= p.sweep_poses; ++k) {
+    const double t = p.pregrasp * k / p.sweep_poses;
+    if (check_hand(in_hand, g, p.palm_thickness, -t).collides) return false;
+  }
   const float cos_cone = static_cast<float>(std::cos(p.friction_cone));
   const Eigen::Vector3f y = c.T_world_hand.linear().col(1).cast<float>();
   // Count, per object, the contacts at each end of the closing region.
@@ -163,7 +168,8 @@ bool geometric_label(const GraspCandidate& c, const SurfaceSamples& truth, const
     if (q.y() >= h.y_max - p.band && truth.normals[i].dot(y) > cos_cone) ++right[id];
   }
   for (int id = 1; id < 64; ++id)
-    if (left[id] >= p.min_points && right[id] >= p.min_points) return true;
+    if ((target == 0 || id == target) && left[id] >= p.min_points && right[id] >= p.min_points)
+      return true;
   return false;
 }
 

@@ -3,9 +3,11 @@
 #include <hdf5.h>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "vgrasp/core/atomic_file.h"
+#include "vgrasp/core/background.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/perception.h"
 #include "vgrasp/core/worker_processes.h"
@@ -18,7 +20,8 @@ namespace {
 
 struct Examples {
   std::vector<uint8_t> images;
-  std::vector<int8_t> physics, geometric, cameras, background;
+  std::vector<int8_t> physics, geometric, cameras, background, on_background, outcome;
+  std::vector<int16_t> target;
   std::vector<double> poses;
   std::vector<uint64_t> seeds;
   size_t n = 0;
@@ -46,6 +49,9 @@ void write_h5(const std::string& path, const Examples& e, const GraspImageParams
   put("scene_seed", H5T_NATIVE_UINT64, {n}, e.seeds.data());
   put("cameras", H5T_NATIVE_INT8, {n}, e.cameras.data());
   put("background", H5T_NATIVE_INT8, {n}, e.background.data());
+  put("on_background", H5T_NATIVE_INT8, {n}, e.on_background.data());
+  put("physics_outcome", H5T_NATIVE_INT8, {n}, e.outcome.data());
+  put("target_object", H5T_NATIVE_INT16, {n}, e.target.data());
   H5Fclose(f);
   if (!ok) {
     std::remove(tmp.c_str());
@@ -83,6 +89,9 @@ void append_h5(const std::string& path, Examples& e, const GraspImageParams& ip)
   get("scene_seed", H5T_NATIVE_UINT64, e.seeds, 1);
   get("cameras", H5T_NATIVE_INT8, e.cameras, 1);
   get("background", H5T_NATIVE_INT8, e.background, 1);
+  get("on_background", H5T_NATIVE_INT8, e.on_background, 1);
+  get("physics_outcome", H5T_NATIVE_INT8, e.outcome, 1);
+  get("target_object", H5T_NATIVE_INT16, e.target, 1);
   H5Fclose(f);
   if (!ok) throw Error(path + ": reading the worker's HDF5 shard failed");
   e.n += n;
@@ -91,6 +100,12 @@ void append_h5(const std::string& path, Examples& e, const GraspImageParams& ip)
 }  // namespace
 
 namespace {
+
+int outcome_code(const std::string& o) {
+  for (size_t i = 0; i < kPhysicsOutcomes.size(); ++i)
+    if (o == kPhysicsOutcomes[i]) return static_cast<int>(i);
+  throw Error("training data: unknown physics-label outcome '" + o + "'");
+}
 
 // Rounds [r0, r1) appended to `ex`; `done` is called after each round.
 template <class Done>
@@ -107,9 +122,20 @@ void generate_rounds(const TrainingDataParams& p, int r0, int r1, Examples& ex, 
     World world(cfg, pool, seed);
     SimBackend backend(world, egl);
     const auto obs = backend.observe();
+    // The empty field seen by the same cameras (eq. 3's reference): tells which samples lie on
+    // the background, recorded per example and skipped at sampling when asked.
+    std::unique_ptr<BackgroundModel> bg;
+    {
+      WorldOptions eo;
+      eo.num_objects = 0;
+      World empty(cfg, pool, seed, eo);
+      SimBackend eb(empty, egl);
+      bg = std::make_unique<BackgroundModel>(eb.observe().frames, PerceptionParams{}.workspace);
+    }
     PerceptionParams pp;
     pp.candidates.num_candidates = p.candidates;
     pp.apply_visibility_filters = false;
+    if (p.skip_background) pp.candidates.background = bg.get();
     Rng rng(seed, 11);
     const PerceptionResult res = perceive(obs.frames, pp, rng);
     const GraspImageMaker maker(res.mapped_cloud, res.normals, *res.map, pp.gripper, p.image);
@@ -143,14 +169,26 @@ void generate_rounds(const TrainingDataParams& p, int r0, int r1, Examples& ex, 
       const GraspImage im = maker.make(c);
       for (float v : im.data)
         ex.images.push_back(static_cast<uint8_t>(std::lround(255.f * std::clamp(v, 0.f, 1.f))));
-      const bool geo = geometric_label(c, truth, pp.gripper);
+      const int target = grasp_target(world, c.T_world_hand, pp.gripper);
+      const bool geo = geometric_label(c, truth, pp.gripper, p.geometric_params, target);
       bool phys = false;
+      int8_t outcome = -1;
       if (p.physics) {
         hand_world->restore(start);
-        phys = physics_label(*hand_world, c, pp.gripper, p.physics_params).success;
+        const PhysicsLabel l = physics_label(*hand_world, c, pp.gripper, p.physics_params);
+        phys = l.success;
+        outcome = static_cast<int8_t>(outcome_code(l.outcome));
+        if (std::getenv("VGRASP_LABEL_DEBUG"))
+          std::fprintf(stderr, "label %zu: %s %s (geometric %d)\n", k, l.outcome.c_str(),
+                       l.detail.c_str(), geo);
       }
       ex.geometric.push_back(geo);
       ex.physics.push_back(p.physics ? static_cast<int8_t>(phys) : static_cast<int8_t>(-1));
+      ex.outcome.push_back(outcome);
+      ex.target.push_back(
+          target ? static_cast<int16_t>(world.objects()[static_cast<size_t>(target - 1)].pool_index)
+                 : int16_t{-1});
+      ex.on_background.push_back(static_cast<int8_t>(bg->near(c.sample.cast<float>())));
       for (int i = 0; i < 4; ++i)
         for (int j = 0; j < 4; ++j) ex.poses.push_back(c.T_world_hand.matrix()(i, j));
       ex.seeds.push_back(seed);

@@ -258,26 +258,35 @@ TEST(GraspImage, MirroringTheHandAcrossItsClosingDirectionMirrorsTheImage) {
   c.T_world_hand.translation() = Eigen::Vector3d(0.012, 0.008, 0.06 + s.g.depth - 0.03);
   GraspCandidate m = c;
   m.T_world_hand.linear().col(1) *= -1.0;  // a mirror, not a rotation: det = -1
-  const GraspImageMaker maker(s.cloud, normals, *s.map, s.g);
-  const GraspImage a = maker.make(c), b = maker.make(m);
-  const int N = a.pixels;
-  int set = 0, mismatched = 0;
-  for (int ch = 0; ch < 15; ++ch)
-    for (int row = 0; row < N; ++row)
-      for (int col = 0; col < N; ++col) {
-        float expect;
-        if (ch < 10) {
-          expect = a.at(ch, row, N - 1 - col);
-        } else if (ch == 13 || ch == 14) {
-          const float v = a.at(ch, row, col);
-          expect = v > 0 ? 1.f - v : 0.f;
-        } else {
-          expect = a.at(ch, row, col);
+  // The same with GPD-style dilation (issue 13): filling empty pixels must keep the symmetry.
+  int set_plain = 0;
+  for (bool dilate : {false, true}) {
+    GraspImageParams ip;
+    ip.dilate = dilate;
+    const GraspImageMaker maker(s.cloud, normals, *s.map, s.g, ip);
+    const GraspImage a = maker.make(c), b = maker.make(m);
+    const int N = a.pixels;
+    int set = 0, mismatched = 0;
+    for (int ch = 0; ch < 15; ++ch)
+      for (int row = 0; row < N; ++row)
+        for (int col = 0; col < N; ++col) {
+          float expect;
+          if (ch < 10) {
+            expect = a.at(ch, row, N - 1 - col);
+          } else if (ch == 13 || ch == 14) {
+            const float v = a.at(ch, row, col);
+            expect = v > 0 ? 1.f - v : 0.f;
+          } else {
+            expect = a.at(ch, row, col);
+          }
+          set += expect > 0;
+          mismatched += std::abs(b.at(ch, row, col) - expect) > 1e-4f;
         }
-        set += expect > 0;
-        mismatched += std::abs(b.at(ch, row, col) - expect) > 1e-4f;
-      }
-  EXPECT_GT(set, 1000);
-  // Points exactly on a pixel boundary may fall on either side: allow a handful.
-  EXPECT_LT(mismatched, set / 200) << mismatched << " of " << set;
+    EXPECT_GT(set, 1000);
+    // Points exactly on a pixel boundary may fall on either side: allow a handful.
+    EXPECT_LT(mismatched, set / 200) << mismatched << " of " << set << " dilate " << dilate;
+    if (!dilate) set_plain = set;
+    // Dilation fills pixels around the sparse points (it must do something to be tested).
+    if (dilate) EXPECT_GT(set, set_plain + set_plain / 10);
+  }
 }

@@ -30,9 +30,17 @@ TEST(PhysicsLabel, ClosingOnEmptyAirFailsAndStateRestores) {
   const WorldState before = s.world->snapshot();
   GraspCandidate air = s.top_down(0.02, 0.015);
   air.T_world_hand.translation().x() += 0.12;  // beside the box
+  // 12 cm from the box's centre the grasp aims at no object (the execution's 8 cm rule); counted
+  // as the issue-4 label did (any object), the fingers close on nothing.
   const PhysicsLabel l = physics_label(*s.world, air, s.g);
   EXPECT_FALSE(l.success);
-  EXPECT_EQ(l.outcome, "closed on nothing");
+  EXPECT_EQ(l.outcome, "no target");
+  s.world->restore(before);
+  PhysicsLabelParams any_object;
+  any_object.aimed_only = false;
+  const PhysicsLabel l4 = physics_label(*s.world, air, s.g, any_object);
+  EXPECT_FALSE(l4.success);
+  EXPECT_EQ(l4.outcome, "closed on nothing");
   s.world->restore(before);
   // Fingertips 1 cm above the box top: nothing between the fingers either.
   const PhysicsLabel high = physics_label(*s.world, s.top_down(0.02, -0.01), s.g);
@@ -76,4 +84,95 @@ TEST(PhysicsLabel, TheFreeHandHasTheArmsFingersExactly) {
   }
   mj_deleteModel(arm);
   mj_deleteModel(hand);
+}
+
+// Issue 13: the label follows the arm's approach line. A cube floats where the finger passes on
+// the way in (5 cm behind the palm plane, beside the palm on the finger's line) but clear of the
+// hand at the grasp pose (checked here with MuJoCo's own contacts): the grasp is negative, and only
+// because of the approach.
+TEST(PhysicsLabel, AnApproachThroughAnObjectIsNegativeAlthoughTheGraspPoseIsFree) {
+  OneBox s("box_medium");
+  WorldOptions opt;
+  opt.object_names = {"box_medium", "cube_3cm"};
+  opt.free_hand = true;
+  s.world = std::make_unique<World>(s.cfg, s.pool, 11, opt);
+  const GraspCandidate c = s.top_down(0.02, 0.015);
+  const double finger_y = s.g.max_aperture / 2 + s.g.finger_width / 2;
+  Eigen::Isometry3d T_blocker = Eigen::Isometry3d::Identity();
+  T_blocker.linear() = c.T_world_hand.linear();
+  T_blocker.translation() = c.T_world_hand * Eigen::Vector3d(-0.05, finger_y + 0.012, 0.0);
+  s.world->set_object_pose(s.world->objects()[1], T_blocker);
+  const WorldState start = s.world->snapshot();
+
+  // Premise, from MuJoCo directly: the open hand at the grasp pose touches nothing but the target,
+  // and 4 cm back along the approach it overlaps the cube.
+  const mjModel* m = s.world->model();
+  mjData* d = s.world->data();
+  const int hand = mj_name2id(m, mjOBJ_BODY, "kg2_hand");
+  const int qadr = m->jnt_qposadr[m->body_jntadr[hand]];
+  auto hand_hits_cube = [&](double back) {
+    Eigen::Isometry3d T = hand_base_pose(c.T_world_hand, s.g);
+    T.translation() -= back * c.T_world_hand.linear().col(0);
+    const Eigen::Quaterniond q(T.linear());
+    for (int k = 0; k < 3; ++k) d->qpos[qadr + k] = T.translation()[k];
+    d->qpos[qadr + 3] = q.w();
+    d->qpos[qadr + 4] = q.x();
+    d->qpos[qadr + 5] = q.y();
+    d->qpos[qadr + 6] = q.z();
+    mj_fwdPosition(m, d);
+    for (int i = 0; i < d->ncon; ++i) {
+      const int o1 = s.world->object_of_geom(d->contact[i].geom1),
+                o2 = s.world->object_of_geom(d->contact[i].geom2);
+      if ((o1 == 2 || o2 == 2) && d->contact[i].dist < -0.001) return true;
+    }
+    return false;
+  };
+  ASSERT_FALSE(hand_hits_cube(0.0));
+  ASSERT_TRUE(hand_hits_cube(0.04));
+  s.world->restore(start);
+
+  const PhysicsLabel l = physics_label(*s.world, c, s.g);
+  EXPECT_FALSE(l.success);
+  EXPECT_EQ(l.outcome, "collided on approach") << l.detail;
+  EXPECT_EQ(l.target, 1);
+  // The same grasp without the cube is good.
+  OneBox alone("box_medium");
+  const PhysicsLabel ok = physics_label(*alone.world, alone.top_down(0.02, 0.015), alone.g);
+  EXPECT_TRUE(ok.success) << ok.outcome;
+}
+
+// Issue 13: the label carries the object to the box like the transport phase. Carried in 1.5 s
+// (the arm's pace) the box stays between the fingers; jerked there in 0.03 s (the cubic legs'
+// peak accelerations, ~6 d / T^2, are thousands of m/s^2: far beyond what friction at the pads
+// can hold) it slips out, and the label is negative although the lift alone succeeds.
+TEST(PhysicsLabel, ACarriedObjectThatSlipsOutIsNegative) {
+  OneBox s("box_medium");
+  const WorldState start = s.world->snapshot();
+  const GraspCandidate c = s.top_down(0.02, 0.015);
+  PhysicsLabelParams lift_only;
+  lift_only.carry = false;
+  const PhysicsLabel lifted = physics_label(*s.world, c, s.g, lift_only);
+  ASSERT_TRUE(lifted.success) << lifted.outcome;
+  s.world->restore(start);
+  const PhysicsLabel carried = physics_label(*s.world, c, s.g);
+  EXPECT_TRUE(carried.success) << carried.outcome;
+  s.world->restore(start);
+  s.world->restore(start);
+  PhysicsLabelParams jerk;
+  jerk.carry_time = 0.03;
+  const PhysicsLabel thrown = physics_label(*s.world, c, s.g, jerk);
+  EXPECT_FALSE(thrown.success);
+  EXPECT_EQ(thrown.outcome, "dropped while carried");
+  // Independently of the label's contact test: the box is no longer in the hand (its centre far
+  // from the grasp centre of the hand's final pose).
+  const mjData* d = s.world->data();
+  const int hand = mj_name2id(s.world->model(), mjOBJ_BODY, "kg2_hand");
+  Eigen::Isometry3d T_base = Eigen::Isometry3d::Identity();
+  T_base.translation() =
+      Eigen::Vector3d(d->xpos[3 * hand], d->xpos[3 * hand + 1], d->xpos[3 * hand + 2]);
+  T_base.linear() =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * hand);
+  const Eigen::Vector3d centre =
+      T_base * T_link6_hand(s.g) * Eigen::Vector3d(0.5 * s.g.depth, 0, 0);
+  EXPECT_GT((s.world->object_pose(s.world->objects()[0]).translation() - centre).norm(), 0.05);
 }

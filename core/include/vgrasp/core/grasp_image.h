@@ -12,7 +12,10 @@
 //  - depth is the mean normalised coordinate along the projection axis, 1 = nearest the viewer;
 //  - the shadow channel is the map's unknown space inside the volume (voxels no camera saw), not
 //    GPD's random extrusion of points along the camera ray: it is exact and needs no random draws;
-//  - no 3 × 3 dilation: the 3 mm map already fills neighbouring 1.8 mm pixels.
+//  - dilation (GPD: 3 × 3 per channel) fills empty pixels only, with the mean of their occupied
+//    3 × 3 neighbours: a max filter would not commute with the mirror of P3's depth (v -> 1 - v)
+//    that the training augmentation relies on; the mean does. Off by default for the shipped
+//    model (models/classifier/README.md says what each choice bought).
 #pragma once
 
 #include <cstdint>
@@ -30,6 +33,7 @@ struct GraspImageParams {
   int pixels = 60;              // paper §2.4 / GPD: 60 × 60
   int channels = 15;            // 15 (GPD's default) or 3
   double volume_height = 0.04;  // m along the hand axis (GPD image volume: |z| < 0.02)
+  bool dilate = false;          // fill empty pixels from their 3 × 3 neighbours (see above)
 };
 
 // The descriptor of one candidate: channel-major [channel][row][col], floats in [0, 1].

@@ -16,7 +16,7 @@ namespace vgrasp::sim {
 struct SurfaceSamples {
   std::vector<Eigen::Vector3f> points;   // world frame
   std::vector<Eigen::Vector3f> normals;  // outward, unit
-  std::vector<int> object;               // 1-based object id; 0: an obstacle (background), never grasped
+  std::vector<int> object;  // 1-based object id; 0: an obstacle (background), never grasped
 };
 
 // Samples the outer surface of `spec` (parts' surfaces inside another part are dropped) at about
@@ -30,11 +30,17 @@ struct GeometricLabelParams {
   double band = 0.003;                         // m, GPD's extremal band
   int min_points = 3;                          // contacts needed on each side
   double palm_thickness = 0.03;                // m, as in candidate generation
+  // The approach as the arm runs it (issue 13): the hand must also be free at `sweep_poses`
+  // poses back along the approach up to `pregrasp` (ExecutionParams::pregrasp); 0: the final pose
+  // only, GPD's label (the default; the oracles use it, the training data sweeps).
+  int sweep_poses = 0;
+  double pregrasp = 0.06;  // m
 };
 
-// True when the hand at c.T_world_hand collides with no ground-truth point and closes on an
-// antipodal pair of contacts of one object.
+// True when the hand at c.T_world_hand, and along its approach, collides with no ground-truth
+// point and closes on an antipodal pair of contacts of one object — of object `target` (1-based)
+// when it is non-zero (the object the attempt aims at), of any object when it is 0.
 bool geometric_label(const GraspCandidate& c, const SurfaceSamples& truth, const GripperGeometry& g,
-                     const GeometricLabelParams& p = {});
+                     const GeometricLabelParams& p = {}, int target = 0);
 
 }  // namespace vgrasp::sim

@@ -5,11 +5,13 @@
 // trial with the free KG-2 in a copy of the round. Written to HDF5.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "vgrasp/core/grasp_image.h"
+#include "vgrasp/sim/ground_truth.h"
 #include "vgrasp/sim/physics_label.h"
 
 namespace vgrasp::sim {
@@ -23,9 +25,28 @@ struct TrainingDataParams {
   bool physics = true;            // false: geometric labels only (fast)
   GraspImageParams image;
   PhysicsLabelParams physics_params;
+  // The geometric label with the approach swept (8 poses back to the pre-grasp pose).
+  GeometricLabelParams geometric_params = [] {
+    GeometricLabelParams g;
+    g.sweep_poses = 8;
+    return g;
+  }();
+  // Skip samples on the background (the empty field's cells, core/background.h) as the
+  // detectors' --skip-background does; every example records whether its sample is on it.
+  bool skip_background = false;
   int jobs = 1;          // worker processes over rounds; the file is the same for any count
   bool progress = true;  // a progress line on stderr when it is a terminal
 };
+
+// physics_outcome codes: PhysicsLabel::outcome strings by index.
+inline const std::array<const char*, 8> kPhysicsOutcomes = {"lifted",
+                                                            "no target",
+                                                            "collided on approach",
+                                                            "touched before closing",
+                                                            "closed on nothing",
+                                                            "closed on another object",
+                                                            "dropped",
+                                                            "dropped while carried"};
 
 struct TrainingDataStats {
   int rounds = 0, examples = 0, physics_positive = 0, geometric_positive = 0;
@@ -33,7 +54,10 @@ struct TrainingDataStats {
 
 // Generates and writes `path` (HDF5: images uint8 [n][c][p][p], label_physics int8 [n],
 // label_geometric int8 [n], hand_pose float64 [n][4][4], scene_seed uint64 [n], cameras int8 [n],
-// background int8 [n]); written to PATH.tmp and renamed. Deterministic per parameters.
+// background int8 [n] (the scene's background type), on_background int8 [n] (the sample lies on
+// the empty field's surface), target_object int16 [n] (pool index of the object the grasp aims
+// at, grasp_target(); -1: none), physics_outcome int8 [n] (index in kPhysicsOutcomes; -1: not
+// computed)); written to PATH.tmp and renamed. Deterministic per parameters.
 TrainingDataStats generate_training_data(const TrainingDataParams& p, const std::string& path);
 
 }  // namespace vgrasp::sim

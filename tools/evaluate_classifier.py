@@ -1,0 +1,141 @@
+#!/usr/bin/python3
+"""Evaluates grasp-classifier ONNX models (step VI) on `vgrasp training-data` files, split the ways
+issue 13 asks for: all examples, by background type, by whether the sample lies on the background
+(on_background), by the object the grasp aims at (target_object), and the agreement of the
+file's two labels. Prints Markdown tables.
+
+The ONNX LeNet's weights are read into the training script's torch LeNet (tools/train_classifier.py),
+so the figures come from the same arithmetic as OpenCV dnn's up to float rounding.
+Run with Debian's /usr/bin/python3 (python3-torch, python3-onnx, python3-h5py, python3-yaml).
+"""
+import argparse
+import os
+import sys
+
+import h5py
+import numpy as np
+import onnx
+from onnx import numpy_helper
+import torch
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from train_classifier import LeNet, metrics  # noqa: E402
+
+BACKGROUNDS = {0: "steps", 1: "pillars", 2: "table top"}  # SceneConfig::Background::Type
+
+
+def load_onnx(path, channels, pixels):
+    model = onnx.load(path)
+    weights = [numpy_helper.to_array(t) for t in model.graph.initializer]
+    net = LeNet(channels, pixels)
+    params = list(net.parameters())
+    shapes = sorted(weights, key=lambda w: -w.size)  # match by shape, not by initializer order
+    out = []
+    for p in params:
+        match = next((i for i, w in enumerate(shapes) if tuple(w.shape) == tuple(p.shape)), None)
+        if match is None:
+            sys.exit(f"evaluate_classifier: {path}: no initializer of shape {tuple(p.shape)}")
+        out.append(shapes.pop(match))
+    with torch.no_grad():
+        for p, w in zip(params, out):
+            p.copy_(torch.from_numpy(w.copy()))
+    net.eval()
+    return net
+
+
+def pool_names(pool_file):
+    try:
+        import yaml
+        with open(pool_file) as f:
+            return [o["name"] for o in yaml.safe_load(f)["objects"]]
+    except (OSError, KeyError, TypeError):
+        return None
+
+
+def predict(net, x):
+    with torch.no_grad():
+        return torch.cat([net(torch.from_numpy(x[i:i + 512]).to(torch.float32) / 255.0)
+                          for i in range(0, len(x), 512)]) if len(x) else torch.zeros(0, 2)
+
+
+def row(name, m):
+    return (f"| {name} | {m['n']} ({m['positives']}) | {100 * m['accuracy']:.1f} % | "
+            f"{100 * m['precision']:.1f} % | {100 * m['recall']:.1f} % | "
+            f"**{100 * m['balanced_accuracy']:.1f} %** |")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--data", nargs="+", required=True)
+    ap.add_argument("--model", nargs="*", default=[], help="ONNX models to evaluate")
+    ap.add_argument("--label", choices=["physics", "geometric"], default="physics")
+    ap.add_argument("--pool", default=os.path.join(os.path.dirname(__file__), "..", "models", "objects", "pool.yaml"))
+    ap.add_argument("--by-object", action="store_true")
+    a = ap.parse_args()
+
+    cols = {k: [] for k in ("images", "label_physics", "label_geometric", "background",
+                            "on_background", "target_object", "physics_outcome")}
+    for path in a.data:
+        with h5py.File(path, "r") as f:
+            for k in cols:
+                if k not in f:
+                    sys.exit(f"evaluate_classifier: {path}: no dataset '{k}' (an older file?)")
+                cols[k].append(f[k][:])
+    d = {k: np.concatenate(v) for k, v in cols.items()}
+    phys, geo = d["label_physics"], d["label_geometric"]
+    print(f"examples: {len(phys)}; physics positive {int((phys == 1).sum())}, "
+          f"geometric positive {int((geo == 1).sum())}; on the background {int(d['on_background'].sum())}, "
+          f"aimed at no object {int((d['target_object'] < 0).sum())}\n")
+    if (phys >= 0).all():
+        both = phys >= 0
+        print("Label agreement (rows: geometric, columns: physics)\n")
+        print("| | physics + | physics − |\n|---|---|---|")
+        for gname, gv in (("geometric +", 1), ("geometric −", 0)):
+            print(f"| {gname} | {int(((geo == gv) & (phys == 1)).sum())} | {int(((geo == gv) & (phys == 0)).sum())} |")
+        agree = float((geo[both] == phys[both]).mean())
+        m = metrics(torch.nn.functional.one_hot(torch.from_numpy(geo.astype(np.int64)), 2).float(), phys)
+        print(f"\nagreement {100 * agree:.1f} %; the geometric label as a predictor of the physics one: "
+              f"precision {100 * m['precision']:.1f} %, recall {100 * m['recall']:.1f} %, "
+              f"balanced accuracy {100 * m['balanced_accuracy']:.1f} %\n")
+        names = ["lifted", "no target", "collided on approach", "touched before closing",
+                 "closed on nothing", "closed on another object", "dropped", "dropped while carried"]
+        print("Physics outcomes (all / on the background / geometric +)\n")
+        print("| outcome | all | on background | geometric + |\n|---|---|---|---|")
+        for i, n in enumerate(names):
+            s = d["physics_outcome"] == i
+            print(f"| {n} | {int(s.sum())} | {int((s & (d['on_background'] == 1)).sum())} | {int((s & (geo == 1)).sum())} |")
+        print()
+
+    y = (phys if a.label == "physics" else geo).astype(np.int64)
+    keep = y >= 0
+    names = pool_names(a.pool)
+    for model in a.model:
+        x = d["images"]
+        net = load_onnx(model, x.shape[1], x.shape[2])
+        logits = predict(net, x[keep])
+        yk = y[keep]
+        print(f"Model {model} on {a.label} labels\n")
+        print("| examples | n (positive) | accuracy | precision | recall | balanced accuracy |\n|---|---|---|---|---|---|")
+        print(row("all", metrics(logits, yk)))
+        bg = d["background"][keep]
+        for code, name in BACKGROUNDS.items():
+            s = torch.from_numpy(bg == code)
+            if s.any():
+                print(row(name, metrics(logits[s], yk[s.numpy()])))
+        onb = d["on_background"][keep] == 1
+        tgt = d["target_object"][keep]
+        for name, s in (("sample on the background", onb), ("sample on an object", ~onb),
+                        ("aimed at an object", tgt >= 0), ("object grasps (on an object, aimed at one)", (~onb) & (tgt >= 0))):
+            if s.any():
+                print(row(name, metrics(logits[torch.from_numpy(s)], yk[s])))
+        if a.by_object:
+            print("\n| target object | n (positive) | accuracy | precision | recall | balanced accuracy |\n|---|---|---|---|---|---|")
+            for t in sorted(set(tgt.tolist())):
+                s = tgt == t
+                label = "none" if t < 0 else (names[t] if names and t < len(names) else str(t))
+                print(row(label, metrics(logits[torch.from_numpy(s)], yk[s])))
+        print()
+
+
+if __name__ == "__main__":
+    main()
