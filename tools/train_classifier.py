@@ -35,20 +35,53 @@ class LeNet(nn.Module):
 
 
 def load(paths, label):
-    images, labels, seeds = [], [], []
+    """Images, labels, scene seeds, on_background flags and target objects (pool index, -1: none)
+    of the labelled examples. Files written before issue 13 have no on_background/target_object:
+    they read as 0 and -1."""
+    images, labels, seeds, onbg, target = [], [], [], [], []
     for path in paths:
         try:
             with h5py.File(path, "r") as f:
                 images.append(f["images"][:])
                 labels.append(f["label_" + label][:])
                 seeds.append(f["scene_seed"][:])
+                n = len(labels[-1])
+                onbg.append(f["on_background"][:] if "on_background" in f else np.zeros(n, np.int8))
+                target.append(f["target_object"][:] if "target_object" in f else -np.ones(n, np.int16))
         except (OSError, KeyError) as e:
             sys.exit(f"train_classifier: {path}: not a vgrasp training file ({e})")
     x = np.concatenate(images)
     y = np.concatenate(labels).astype(np.int64)
     s = np.concatenate(seeds)
+    b = np.concatenate(onbg)
+    t = np.concatenate(target).astype(np.int64)
     keep = y >= 0  # -1: label not computed
-    return x[keep], y[keep], s[keep]
+    return x[keep], y[keep], s[keep], b[keep], t[keep]
+
+
+def dilate_fill(x):
+    """The grasp-image dilation of core/grasp_image.h (GraspImageParams::dilate) on uint8 images
+    [n, 15, p, p]: every empty pixel of the point channels (|n| x, y, z and depth of each
+    projection) gets the mean of its occupied 3 x 3 neighbours. For the ablation on data generated
+    without it; a shipped model trained so needs the detector's images dilated the same way."""
+    out = x.copy()
+    for proj in range(x.shape[1] // 5 if x.shape[1] == 15 else 1):
+        chans = list(range(5 * proj, 5 * proj + 4)) if x.shape[1] == 15 else [0, 1, 2]
+        occ = x[:, chans[0]:chans[0] + 1].astype(bool)
+        for c in chans:
+            occ = occ | x[:, c:c + 1].astype(bool)
+        occ = occ[:, 0]
+        pad_occ = np.pad(occ, ((0, 0), (1, 1), (1, 1)))
+        count = sum(pad_occ[:, 1 + dr:1 + dr + occ.shape[1], 1 + dc:1 + dc + occ.shape[2]]
+                    for dr in (-1, 0, 1) for dc in (-1, 0, 1)).astype(np.float32)
+        fill = (~occ) & (count > 0)
+        for c in chans:
+            v = np.pad(x[:, c].astype(np.float32) * occ, ((0, 0), (1, 1), (1, 1)))
+            tot = sum(v[:, 1 + dr:1 + dr + occ.shape[1], 1 + dc:1 + dc + occ.shape[2]]
+                      for dr in (-1, 0, 1) for dc in (-1, 0, 1))
+            mean = np.where(count > 0, tot / np.maximum(count, 1), 0)
+            out[:, c] = np.where(fill, np.clip(np.rint(mean), 0, 255), x[:, c]).astype(np.uint8)
+    return out
 
 
 def mirror_closing(x):
@@ -60,6 +93,8 @@ def mirror_closing(x):
     there. |n| components do not change sign under a mirror.
     """
     x = x.clone()
+    if x.shape[1] == 3:  # P1's normals: columns flipped, |n| unchanged
+        return torch.flip(x, dims=[3])
     x[:, 0:10] = torch.flip(x[:, 0:10], dims=[3])
     for ch in (13, 14):
         v = x[:, ch].to(torch.int16)
@@ -93,31 +128,74 @@ def main():
     ap.add_argument("--augment", action="store_true", help="mirror half of each batch across the closing direction")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--check-out", help="also write a fixed batch and its scores (HDF5) for the C++ test")
+    ap.add_argument("--test-data", nargs="*", default=[],
+                    help="held-out scenes from other files (then every scene of --data trains or validates)")
+    ap.add_argument("--test-label", choices=["physics", "geometric"], default="physics")
+    ap.add_argument("--holdout-objects", nargs="*", default=[],
+                    help="pool object names: examples aimed at them never train; reported apart")
+    ap.add_argument("--pool", default="models/objects/pool.yaml")
+    ap.add_argument("--exclude-background", action="store_true",
+                    help="drop examples whose sample lies on the background from training")
+    ap.add_argument("--dilate", action="store_true", help="dilate the images (dilate_fill) before training")
+    ap.add_argument("--channels", type=int, choices=[3, 15], default=15,
+                    help="3: train on P1's normals only (channels 0-2 of the 15-channel images)")
+    ap.add_argument("--max-examples", type=int, default=0, help="use at most this many training examples")
     a = ap.parse_args()
     if not 0.0 < a.holdout < 1.0:
         sys.exit("train_classifier: --holdout must be in (0, 1)")
 
     torch.manual_seed(a.seed)
     torch.set_num_threads(2)
-    x, y, s = load(a.data, a.label)
+    x, y, s, onbg, tgt = load(a.data, a.label)
     if len(y) == 0:
         sys.exit("train_classifier: no labelled examples")
+    held_objects = set()
+    if a.holdout_objects:
+        import yaml
+        with open(a.pool) as f:
+            names = [o["name"] for o in yaml.safe_load(f)["objects"]]
+        for n in a.holdout_objects:
+            if n not in names:
+                sys.exit(f"train_classifier: --holdout-objects: '{n}' is not in {a.pool}")
+            held_objects.add(names.index(n))
+    drop = np.isin(tgt, list(held_objects)) if held_objects else np.zeros(len(y), bool)
+    if a.exclude_background:
+        drop |= onbg == 1
+    if a.test_data:
+        # Held-out scenes come from their own files, with their own label.
+        x, y, s, onbg, tgt = x[~drop], y[~drop], s[~drop], onbg[~drop], tgt[~drop]
+        xh, yh, sh, bh, th = load(a.test_data, a.test_label)
+        if set(np.unique(sh).tolist()) & set(np.unique(s).tolist()):
+            sys.exit("train_classifier: --test-data shares scene seeds with --data")
+        x = np.concatenate([x, xh]); y = np.concatenate([y, yh]); s = np.concatenate([s, sh])
+        onbg = np.concatenate([onbg, bh]); tgt = np.concatenate([tgt, th])
+        drop = np.zeros(len(y), bool)
+        held = set(np.unique(sh).tolist())
     scenes = np.unique(s)
     rng = np.random.default_rng(a.seed)
-    held = set(rng.choice(scenes, size=max(1, int(round(a.holdout * len(scenes)))), replace=False).tolist())
+    if not a.test_data:
+        held = set(rng.choice(scenes, size=max(1, int(round(a.holdout * len(scenes)))), replace=False).tolist())
     rest = np.array([v for v in scenes if v not in held])
+    if a.dilate:
+        x = dilate_fill(x)
+    if a.channels == 3:
+        x = np.ascontiguousarray(x[:, 0:3])
     nval = int(round(a.val * len(rest))) if a.val > 0 and len(rest) > 1 else 0
     val_scenes = set(rng.choice(rest, size=nval, replace=False).tolist()) if nval else set()
     test = np.array([v in held for v in s])
     val = np.array([v in val_scenes for v in s])
-    train = ~test & ~val
+    # Held-out objects and (optionally) background samples never train or choose the epoch.
+    val &= ~drop
+    train = ~test & ~val & ~drop
+    if a.max_examples and train.sum() > a.max_examples:
+        idx = np.flatnonzero(train)
+        train[:] = False
+        train[np.sort(rng.choice(idx, size=a.max_examples, replace=False))] = True
     # uint8 in memory, float per batch: 20k images of 15 x 60 x 60 are 1 GB as bytes, 4 GB as floats.
     xt = torch.from_numpy(x[train]); yt = torch.from_numpy(y[train])
     xv = torch.from_numpy(x[test]); yv = torch.from_numpy(y[test])
     xval = torch.from_numpy(x[val]); yval = torch.from_numpy(y[val])
     channels, pixels = x.shape[1], x.shape[2]
-    if a.augment and channels != 15:
-        sys.exit("train_classifier: --augment needs the 15-channel images")
     net = LeNet(channels, pixels)
     # Class weights against imbalance: a net that calls everything negative must not look good.
     pos = max(1, int((yt == 1).sum())); neg = max(1, int((yt == 0).sum()))
@@ -170,6 +248,18 @@ def main():
     m_test = metrics(predict(xv), yv.numpy()) if len(yv) else {}
     print(f"train: {m_train}")
     print(f"held-out scenes ({len(held)} of {len(scenes)}): {m_test}")
+    if len(yv):
+        lt = predict(xv)
+        bt, tt = onbg[test], tgt[test]
+        subsets = {"held-out scenes, samples on objects": bt == 0,
+                   "held-out scenes, samples on the background": bt == 1}
+        if held_objects:
+            on_held = np.isin(tt, list(held_objects))
+            subsets["held-out scenes, aimed at held-out objects"] = on_held
+            subsets["held-out scenes, samples on objects, not held-out objects"] = (bt == 0) & ~on_held
+        for name, sel in subsets.items():
+            if sel.any():
+                print(f"{name}: {metrics(lt[torch.from_numpy(sel)], yv.numpy()[sel])}")
     if a.check_out:
         batch = torch.from_numpy(x[: min(16, len(x))].astype(np.float32) / 255.0)
         with torch.no_grad():

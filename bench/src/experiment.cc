@@ -1,5 +1,7 @@
 #include "vgrasp/bench/experiment.h"
 
+#include "vgrasp/bench/intervals.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -516,14 +518,22 @@ std::string table2_markdown(const std::vector<StageSummary>& v) {
   }
   o << "| background | cameras | method | rounds | avg completeness | trials | attempts | removed "
        "| "
-       "success rate | objects removed | avg calculation time (s) | reach classifier | planning "
-       "failures |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "success rate [95 % CI] | objects removed [95 % CI] | avg calculation time (s) | reach "
+       "classifier | planning failures |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  // Wilson intervals (intervals.h): attempts are the trials of the success rate, the placed
+  // objects those of the removed share.
+  auto with_ci = [](double rate, int k, int n) {
+    const auto [lo, hi] = wilson_interval(k, n);
+    return fmt("%.1f %%", 100 * rate) + " [" + fmt("%.0f", 100 * lo) + "–" + fmt("%.0f", 100 * hi) +
+           "]";
+  };
   for (const auto& s : v)
     o << "| " << s.stage.background << " | " << s.stage.cameras << " | "
       << detector_name(s.stage.detector) << " | " << s.rounds << " | "
       << fmt("%.1f %%", 100 * s.completeness) << " | " << s.trials << " | " << s.attempts << " | "
-      << s.removed << " | " << fmt("%.1f %%", 100 * s.success_rate()) << " | "
-      << fmt("%.1f %%", 100 * s.removed_share()) << " | " << fmt("%.3f", s.seconds_detection)
+      << s.removed << " | " << with_ci(s.success_rate(), s.removed, s.attempts) << " | "
+      << with_ci(s.removed_share(), s.removed, s.placed) << " | "
+      << fmt("%.3f", s.seconds_detection)
       << " | " << fmt("%.1f %%", 100 * s.classifier_share()) << " | " << s.planning_failures
       << " |\n";
   return o.str();
@@ -533,14 +543,18 @@ std::string table2_csv(const std::vector<StageSummary>& v) {
   std::ostringstream o;
   o << "background,cameras,method,rounds,avg_completeness,trials,attempts,removed,success_rate,"
        "objects_removed,avg_calculation_time_s,reach_classifier,planning_failures,placed,"
-       "detections\n";
-  for (const auto& s : v)
+       "detections,success_rate_lo95,success_rate_hi95,objects_removed_lo95,objects_removed_hi95\n";
+  for (const auto& s : v) {
+    const auto [slo, shi] = wilson_interval(s.removed, s.attempts);
+    const auto [rlo, rhi] = wilson_interval(s.removed, s.placed);
     o << s.stage.background << "," << s.stage.cameras << "," << detector_name(s.stage.detector)
       << "," << s.rounds << "," << fmt("%.4f", s.completeness) << "," << s.trials << ","
       << s.attempts << "," << s.removed << "," << fmt("%.4f", s.success_rate()) << ","
       << fmt("%.4f", s.removed_share()) << "," << fmt("%.4f", s.seconds_detection) << ","
       << fmt("%.4f", s.classifier_share()) << "," << s.planning_failures << "," << s.placed << ","
-      << s.detections << "\n";
+      << s.detections << "," << fmt("%.4f", slo) << "," << fmt("%.4f", shi) << ","
+      << fmt("%.4f", rlo) << "," << fmt("%.4f", rhi) << "\n";
+  }
   return o.str();
 }
 

@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "vgrasp/bench/experiment.h"
+#include "vgrasp/bench/intervals.h"
 #include "vgrasp/core/error.h"
 
 using namespace vgrasp;
@@ -342,4 +344,28 @@ TEST(Protocol, AMalformedTrialLogNamesTheFileAndLine) {
     EXPECT_NE(std::string(e.what()).find("trials.jsonl"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("line 1"), std::string::npos) << e.what();
   }
+}
+
+// 95 % Wilson intervals against values computed by hand from the formula
+// (p + z^2/2n -+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n), z = 1.96:
+//   5 of 10:  centre 0.5, half 1.96 * sqrt(0.025 + 0.009604) / 1.38415 = 0.26340 -> [0.2366, 0.7634]
+//   0 of 10:  [0, 3.8415 / 13.8415] = [0, 0.2775]
+//   25 of 94: p = 0.265957, centre 0.286390 / 1.040866 = 0.275146,
+//             half 1.96 * sqrt(0.0020769 + 0.0001087) / 1.040866 = 0.088033 -> [0.1871, 0.3632]
+TEST(Intervals, WilsonIntervalMatchesTheFormulaWorkedByHand) {
+  auto [lo, hi] = bench::wilson_interval(5, 10);
+  EXPECT_NEAR(lo, 0.2366, 5e-4);
+  EXPECT_NEAR(hi, 0.7634, 5e-4);
+  std::tie(lo, hi) = bench::wilson_interval(0, 10);
+  EXPECT_NEAR(lo, 0.0, 1e-12);
+  EXPECT_NEAR(hi, 0.2775, 5e-4);
+  std::tie(lo, hi) = bench::wilson_interval(25, 94);
+  EXPECT_NEAR(lo, 0.1871, 5e-4);
+  EXPECT_NEAR(hi, 0.3632, 5e-4);
+  std::tie(lo, hi) = bench::wilson_interval(10, 10);  // symmetric to 0 of 10
+  EXPECT_NEAR(lo, 1.0 - 0.2775, 5e-4);
+  EXPECT_NEAR(hi, 1.0, 1e-12);
+  std::tie(lo, hi) = bench::wilson_interval(0, 0);
+  EXPECT_EQ(lo, 0.0);
+  EXPECT_EQ(hi, 1.0);
 }
