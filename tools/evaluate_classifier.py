@@ -48,7 +48,7 @@ def pool_names(pool_file):
         import yaml
         with open(pool_file) as f:
             return [o["name"] for o in yaml.safe_load(f)["objects"]]
-    except (OSError, KeyError, TypeError):
+    except (ImportError, OSError, KeyError, TypeError):
         return None
 
 

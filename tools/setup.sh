@@ -23,7 +23,7 @@ PACKAGES=(
   # result figures
   python3-matplotlib
   # classifier training (Debian's PyTorch, run with /usr/bin/python3) and its data
-  python3-torch python3-onnx python3-h5py python3-numpy
+  python3-torch python3-onnx python3-h5py python3-numpy python3-yaml
   # tests and benchmarks (valgrind: callgrind's client requests in vgrasp_bench_detection --profile)
   libgtest-dev libgmock-dev valgrind
 )

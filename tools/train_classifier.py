@@ -139,13 +139,14 @@ def main():
     ap.add_argument("--dilate", action="store_true", help="dilate the images (dilate_fill) before training")
     ap.add_argument("--channels", type=int, choices=[3, 15], default=15,
                     help="3: train on P1's normals only (channels 0-2 of the 15-channel images)")
+    ap.add_argument("--threads", type=int, default=2, help="torch threads (2 trainings side by side: 1 each)")
     ap.add_argument("--max-examples", type=int, default=0, help="use at most this many training examples")
     a = ap.parse_args()
     if not 0.0 < a.holdout < 1.0:
         sys.exit("train_classifier: --holdout must be in (0, 1)")
 
     torch.manual_seed(a.seed)
-    torch.set_num_threads(2)
+    torch.set_num_threads(a.threads)
     x, y, s, onbg, tgt = load(a.data, a.label)
     if len(y) == 0:
         sys.exit("train_classifier: no labelled examples")

@@ -533,9 +533,8 @@ std::string table2_markdown(const std::vector<StageSummary>& v) {
       << fmt("%.1f %%", 100 * s.completeness) << " | " << s.trials << " | " << s.attempts << " | "
       << s.removed << " | " << with_ci(s.success_rate(), s.removed, s.attempts) << " | "
       << with_ci(s.removed_share(), s.removed, s.placed) << " | "
-      << fmt("%.3f", s.seconds_detection)
-      << " | " << fmt("%.1f %%", 100 * s.classifier_share()) << " | " << s.planning_failures
-      << " |\n";
+      << fmt("%.3f", s.seconds_detection) << " | " << fmt("%.1f %%", 100 * s.classifier_share())
+      << " | " << s.planning_failures << " |\n";
   return o.str();
 }
 

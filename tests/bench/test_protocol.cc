@@ -275,7 +275,10 @@ TEST(Protocol, TheLogIsTheSameForAnyJobCountAndAfterAResume) {
     EXPECT_EQ(s.placed, 40);
   }
   const std::string md = table2_markdown(sum);
-  EXPECT_NE(md.find("| steps | 1 | vcloud | 4 | 50.0 % | 16 | 11 | 6 | 54.5 % | 15.0 % |"),
+  // Wilson 95 % by hand: 6 of 11 -> centre 0.7201 / 1.3492 = 0.5337, half 0.2536 -> [28, 79] %;
+  // 6 of 40 placed -> centre 0.1980 / 1.0960 = 0.1807, half 0.1101 -> [7, 29] %.
+  EXPECT_NE(md.find("| steps | 1 | vcloud | 4 | 50.0 % | 16 | 11 | 6 | 54.5 % [28–79] | "
+                    "15.0 % [7–29] |"),
             std::string::npos)
       << md;
 }
@@ -348,9 +351,9 @@ TEST(Protocol, AMalformedTrialLogNamesTheFileAndLine) {
 
 // 95 % Wilson intervals against values computed by hand from the formula
 // (p + z^2/2n -+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n), z = 1.96:
-//   5 of 10:  centre 0.5, half 1.96 * sqrt(0.025 + 0.009604) / 1.38415 = 0.26340 -> [0.2366, 0.7634]
-//   0 of 10:  [0, 3.8415 / 13.8415] = [0, 0.2775]
-//   25 of 94: p = 0.265957, centre 0.286390 / 1.040866 = 0.275146,
+//   5 of 10:  centre 0.5, half 1.96 * sqrt(0.025 + 0.009604) / 1.38415 = 0.26340 -> [0.2366,
+//   0.7634] 0 of 10:  [0, 3.8415 / 13.8415] = [0, 0.2775] 25 of 94: p = 0.265957, centre 0.286390
+//   / 1.040866 = 0.275146,
 //             half 1.96 * sqrt(0.0020769 + 0.0001087) / 1.040866 = 0.088033 -> [0.1871, 0.3632]
 TEST(Intervals, WilsonIntervalMatchesTheFormulaWorkedByHand) {
   auto [lo, hi] = bench::wilson_interval(5, 10);
