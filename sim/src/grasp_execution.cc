@@ -121,15 +121,8 @@ Eigen::Isometry3d body_pose(const World& w, int body) {
 // IK of the release pose: over the box, approach straight down, the yaw (of four) nearest `from`.
 std::optional<JointVector> drop_ik(const Kinematics& kin, const World& world,
                                    const ExecutionParams& p, const JointVector& from) {
-  const DropBox& box = world.config().box;
   std::optional<JointVector> q_drop;
-  for (int yaw = 0; yaw < 4; ++yaw) {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    const double a = yaw * M_PI / 2;
-    T.linear().col(0) = Eigen::Vector3d(0, 0, -1);
-    T.linear().col(1) = Eigen::Vector3d(std::cos(a), std::sin(a), 0);
-    T.linear().col(2) = T.linear().col(0).cross(T.linear().col(1));
-    T.translation() = box.center + Eigen::Vector3d(0, 0, box.inner.z() + p.drop_height);
+  for (const Eigen::Isometry3d& T : release_poses(world, p.drop_height)) {
     const auto q = kin.inverse(T, from);
     if (q && (!q_drop || joint_distance(*q, from) < joint_distance(*q_drop, from))) q_drop = q;
   }

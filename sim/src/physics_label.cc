@@ -25,15 +25,9 @@ int grasp_target(const World& world, const Eigen::Isometry3d& T_world_hand,
   return target;
 }
 
-namespace {
-
-// The release pose over the drop box (approach straight down) whose yaw, of four, turns the hand
-// least from T_from: what drop_ik picks for the arm, in the hand frame.
-Eigen::Isometry3d release_pose(const World& world, const Eigen::Isometry3d& T_from,
-                               double drop_height) {
+std::array<Eigen::Isometry3d, 4> release_poses(const World& world, double drop_height) {
   const DropBox& box = world.config().box;
-  Eigen::Isometry3d best = Eigen::Isometry3d::Identity();
-  double best_angle = 1e9;
+  std::array<Eigen::Isometry3d, 4> out;
   for (int yaw = 0; yaw < 4; ++yaw) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     const double a = yaw * M_PI / 2;
@@ -41,6 +35,37 @@ Eigen::Isometry3d release_pose(const World& world, const Eigen::Isometry3d& T_fr
     T.linear().col(1) = Eigen::Vector3d(std::cos(a), std::sin(a), 0);
     T.linear().col(2) = T.linear().col(0).cross(T.linear().col(1));
     T.translation() = box.center + Eigen::Vector3d(0, 0, box.inner.z() + drop_height);
+    out[static_cast<size_t>(yaw)] = T;
+  }
+  return out;
+}
+
+void set_free_hand_pose(World& world, const Eigen::Isometry3d& T) {
+  const mjModel* m = world.model();
+  mjData* d = world.data();
+  const int hand = mj_name2id(m, mjOBJ_BODY, "kg2_hand");
+  if (hand < 0 || m->body_jntadr[hand] < 0)
+    throw Error(
+        "physics label: the world has no free KG-2 (build it with WorldOptions::free_hand)");
+  const int qadr = m->jnt_qposadr[m->body_jntadr[hand]], vadr = m->jnt_dofadr[m->body_jntadr[hand]];
+  const Eigen::Quaterniond q(T.linear());
+  for (int k = 0; k < 3; ++k) d->qpos[qadr + k] = T.translation()[k];
+  d->qpos[qadr + 3] = q.w();
+  d->qpos[qadr + 4] = q.x();
+  d->qpos[qadr + 5] = q.y();
+  d->qpos[qadr + 6] = q.z();
+  for (int k = 0; k < 6; ++k) d->qvel[vadr + k] = 0;
+}
+
+namespace {
+
+// The release pose whose yaw, of four, turns the hand least from T_from: what drop_ik picks for
+// the arm, in the hand frame.
+Eigen::Isometry3d release_pose(const World& world, const Eigen::Isometry3d& T_from,
+                               double drop_height) {
+  Eigen::Isometry3d best = Eigen::Isometry3d::Identity();
+  double best_angle = 1e9;
+  for (const Eigen::Isometry3d& T : release_poses(world, drop_height)) {
     const double angle = Eigen::AngleAxisd(T_from.linear().transpose() * T.linear()).angle();
     if (angle < best_angle) {
       best_angle = angle;
@@ -63,8 +88,6 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
     throw Error(
         "physics label: the world has no free KG-2 (build it with WorldOptions::free_hand)");
   const int mocap = m->body_mocapid[target_body];
-  const int hand_jnt = m->body_jntadr[hand];
-  const int qadr = m->jnt_qposadr[hand_jnt], vadr = m->jnt_dofadr[hand_jnt];
 
   PhysicsLabel out;
   out.target = grasp_target(world, c.T_world_hand, g);
@@ -85,15 +108,7 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
     d->mocap_quat[4 * mocap + 2] = q.y();
     d->mocap_quat[4 * mocap + 3] = q.z();
   };
-  auto put_hand = [&](const Eigen::Isometry3d& T) {
-    const Eigen::Quaterniond q(T.linear());
-    for (int k = 0; k < 3; ++k) d->qpos[qadr + k] = T.translation()[k];
-    d->qpos[qadr + 3] = q.w();
-    d->qpos[qadr + 4] = q.x();
-    d->qpos[qadr + 5] = q.y();
-    d->qpos[qadr + 6] = q.z();
-    for (int k = 0; k < 6; ++k) d->qvel[vadr + k] = 0;
-  };
+  auto put_hand = [&](const Eigen::Isometry3d& T) { set_free_hand_pose(world, T); };
   d->ctrl[grip] = 0.0;
 
   // Step 2: the approach swept kinematically with the fingers as they are (open), against

@@ -108,17 +108,10 @@ TEST(PhysicsLabel, AnApproachThroughAnObjectIsNegativeAlthoughTheGraspPoseIsFree
   // and 4 cm back along the approach it overlaps the cube.
   const mjModel* m = s.world->model();
   mjData* d = s.world->data();
-  const int hand = mj_name2id(m, mjOBJ_BODY, "kg2_hand");
-  const int qadr = m->jnt_qposadr[m->body_jntadr[hand]];
   auto hand_hits_cube = [&](double back) {
     Eigen::Isometry3d T = hand_base_pose(c.T_world_hand, s.g);
     T.translation() -= back * c.T_world_hand.linear().col(0);
-    const Eigen::Quaterniond q(T.linear());
-    for (int k = 0; k < 3; ++k) d->qpos[qadr + k] = T.translation()[k];
-    d->qpos[qadr + 3] = q.w();
-    d->qpos[qadr + 4] = q.x();
-    d->qpos[qadr + 5] = q.y();
-    d->qpos[qadr + 6] = q.z();
+    set_free_hand_pose(*s.world, T);
     mj_fwdPosition(m, d);
     for (int i = 0; i < d->ncon; ++i) {
       const int o1 = s.world->object_of_geom(d->contact[i].geom1),

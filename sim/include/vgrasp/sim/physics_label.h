@@ -14,6 +14,7 @@
 // The object is held by contacts and friction alone; only the hand's base follows its mocap target.
 #pragma once
 
+#include <array>
 #include <string>
 
 #include "vgrasp/core/candidates.h"
@@ -66,5 +67,13 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
 // the closing region, within 8 cm; 0 when none is. Shared with grasp execution.
 int grasp_target(const World& world, const Eigen::Isometry3d& T_world_hand,
                  const GripperGeometry& g);
+
+// The four release poses over the drop box (hand frame: approach straight down, closing direction
+// at yaw 0, 90, 180, 270 degrees), the palm `drop_height` above the rim. Shared with execution.
+std::array<Eigen::Isometry3d, 4> release_poses(const World& world, double drop_height);
+
+// Puts the free KG-2's base (World built with free_hand) at T_world_base, at rest; positions
+// only (call mj_forward or mj_fwdPosition after it).
+void set_free_hand_pose(World& world, const Eigen::Isometry3d& T_world_base);
 
 }  // namespace vgrasp::sim
