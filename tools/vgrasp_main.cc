@@ -562,6 +562,7 @@ int cmd_training_data(const Args& a) {
   p.physics_params.carry_time = a.carry_time;
   if (a.label_v4) {
     p.physics_params.sweep_poses = 0;
+    p.physics_params.push_tolerance = 0;
     p.physics_params.carry = false;
     p.physics_params.aimed_only = false;
     p.geometric_params.sweep_poses = 0;

@@ -108,7 +108,6 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
     d->mocap_quat[4 * mocap + 2] = q.y();
     d->mocap_quat[4 * mocap + 3] = q.z();
   };
-  auto put_hand = [&](const Eigen::Isometry3d& T) { set_free_hand_pose(world, T); };
   d->ctrl[grip] = 0.0;
 
   // Step 2: the approach swept kinematically with the fingers as they are (open), against
@@ -122,7 +121,7 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
       const double s = p.sweep_poses == 1 ? 1.0 : static_cast<double>(k) / (p.sweep_poses - 1);
       Eigen::Isometry3d T = T_grasp;
       T.translation() = (1 - s) * T_pre.translation() + s * T_grasp.translation();
-      put_hand(T);
+      set_free_hand_pose(world, T);
       mj_fwdPosition(m, d);
       for (int i = 0; i < d->ncon; ++i) {
         const mjContact& con = d->contact[i];
@@ -143,7 +142,7 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
 
   // Start at the pre-grasp pose, fingers open, at rest.
   set_target(T_pre);
-  put_hand(T_pre);
+  set_free_hand_pose(world, T_pre);
   mj_forward(m, d);
   const double dt = m->opt.timestep;
   auto run = [&](double seconds, auto&& each) {
@@ -167,7 +166,7 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
     set_target(T);
   });
   // Step 3: the execution fails an attempt whose target moved before the fingers closed.
-  if (out.target && p.sweep_poses > 0 &&
+  if (out.target && p.push_tolerance > 0 &&
       (world.object_pose(object_at(out.target)).translation() -
        start[static_cast<size_t>(out.target - 1)])
               .norm() > p.push_tolerance) {

@@ -3,7 +3,6 @@
 #include <hdf5.h>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 
 #include "vgrasp/core/atomic_file.h"
@@ -178,9 +177,6 @@ void generate_rounds(const TrainingDataParams& p, int r0, int r1, Examples& ex, 
         const PhysicsLabel l = physics_label(*hand_world, c, pp.gripper, p.physics_params);
         phys = l.success;
         outcome = static_cast<int8_t>(outcome_code(l.outcome));
-        if (std::getenv("VGRASP_LABEL_DEBUG"))
-          std::fprintf(stderr, "label %zu: %s %s (geometric %d)\n", k, l.outcome.c_str(),
-                       l.detail.c_str(), geo);
       }
       ex.geometric.push_back(geo);
       ex.physics.push_back(p.physics ? static_cast<int8_t>(phys) : static_cast<int8_t>(-1));

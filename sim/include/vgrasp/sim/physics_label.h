@@ -37,7 +37,7 @@ struct PhysicsLabelParams {
   // (ExecutionParams::penetration). sweep_poses = 0 switches the check off (the issue-4 label).
   int sweep_poses = 9;
   double penetration = 0.001;     // m
-  double push_tolerance = 0.005;  // m the target may move before closing (as the execution)
+  double push_tolerance = 0.005;  // m the target may move before closing (as the execution); 0: off
   // The carry (step 4): to the release pose over the drop box in carry_time, with a smooth
   // (cubic) profile like the arm's joint-space transit. carry = false: lift only (issue 4).
   bool carry = true;
