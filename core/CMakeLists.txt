@@ -10,6 +10,7 @@ add_library(vgrasp_core
   src/completeness.cc
   src/point_grid.cc
   src/candidates.cc
+  src/hand_clearance.cc
   src/visibility_filter.cc
   src/perception.cc
   src/pictures.cc

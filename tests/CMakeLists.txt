@@ -15,7 +15,7 @@ function(vgrasp_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${env})
 endfunction()
 
-vgrasp_test(test_core core/test_background.cc core/test_frame_cloud.cc core/test_point_types.cc core/test_vcloud_map.cc core/test_candidates_filters.cc core/test_classifier.cc core/test_counting.cc)
+vgrasp_test(test_core core/test_background.cc core/test_frame_cloud.cc core/test_point_types.cc core/test_vcloud_map.cc core/test_candidates_filters.cc core/test_classifier.cc core/test_counting.cc core/test_hand_clearance.cc)
 vgrasp_test(test_noise sim/test_depth_noise.cc)
 vgrasp_test(test_robot sim/test_robot_model.cc)
 vgrasp_test(test_world sim/test_world.cc)

@@ -1,29 +1,28 @@
 #!/usr/bin/env bash
 # The classifier recipe of issue 13 (models/classifier/README.md, "Issue 13"): training data from
-# simulation with the attempt-like physics label, then training; prints the held-out figures the
-# model card records. The shipped models/classifier/lenet_15ch.onnx is still issue 4's model (this
-# recipe's model misses the card's targets); `--install` copies the result over it.
+# simulation with the attempt-like physics label, the hand pre-shaped as the arm approaches
+# (sim/hand_frame.h) and step IV's clearance tests on (--clearance: the candidates the detectors
+# score under `vgrasp experiment --clearance`), then training; prints the held-out figures the
+# model card records. `--install` copies the model over models/classifier/lenet_15ch.onnx.
 # Seeds 100000.. are training seeds, disjoint from development (< 1000) and evaluation (1000..99999):
 #   100000..100023  held-out scenes (every sample, 50 per round) — never trained on
-#   100100..100299, 100300..100399  training scenes (80 random samples per round), two blocks that
-#                   two machines can generate side by side and pass together
+#   100100..100249  training scenes (80 random samples per round)
 # Physics labels throughout (the geometric label agrees with them too poorly to train on).
 # Examples aimed at the six held-out objects never train; they are reported apart.
-# About 55 min of data with 2 worker processes + ~15 min of training on 2 cores.
+# About 45 min of data with 2 worker processes + ~10 min of training on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 install=0
 [ "${1:-}" = "--install" ] && install=1
 ./tools/build.sh release >/dev/null
 V=./build/release/tools/vgrasp
-D=out/training
+D=out/training13
 mkdir -p "$D"
 # Each block is written atomically; a block already there is reused (delete it to regenerate).
-[ -f "$D/test.h5" ] || $V training-data --rounds 24 --per-round 50 --seed 100000 --jobs 2 --out "$D/test.h5"
-[ -f "$D/train_a.h5" ] || $V training-data --rounds 200 --per-round 80 --seed 100100 --jobs 2 --out "$D/train_a.h5"
-[ -f "$D/train_b.h5" ] || $V training-data --rounds 100 --per-round 80 --seed 100300 --jobs 2 --out "$D/train_b.h5"
+[ -f "$D/test.h5" ] || $V training-data --rounds 24 --per-round 50 --seed 100000 --jobs 2 --clearance --out "$D/test.h5"
+[ -f "$D/train_a.h5" ] || $V training-data --rounds 150 --per-round 80 --seed 100100 --jobs 2 --clearance --out "$D/train_a.h5"
 HELD_OUT_OBJECTS="box_long cylinder_thin ball_soft capsule_fat ellipsoid_flat spool"
-/usr/bin/python3 tools/train_classifier.py --data "$D/train_a.h5" "$D/train_b.h5" \
+/usr/bin/python3 tools/train_classifier.py --data "$D/train_a.h5" \
   --test-data "$D/test.h5" --label physics --holdout-objects $HELD_OUT_OBJECTS --augment \
   --epochs 4 --seed 0 --out "$D/lenet_15ch.onnx"
 /usr/bin/python3 tools/evaluate_classifier.py --data "$D/test.h5" --model "$D/lenet_15ch.onnx"

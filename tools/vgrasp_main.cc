@@ -95,6 +95,10 @@ experiment options (lists are comma-separated):
   --skip-background   step IV does not sample on the background (the empty field seen by the
                       cameras): pillars and step edges fit the hand but cannot be removed. Not
                       the paper's method; logged in the round records (bench/TABLE2.md)
+  --clearance         step IV also rejects hands whose approach from the pre-grasp pose (fingers,
+                      palm, wrist) would hit a mapped point, or whose pads would close on the
+                      background; samples off the background. Not the paper's method (GPD tests
+                      the final pose only; core/hand_clearance.h); logged in the round records
   --full              the paper's 12 stages: all backgrounds x 1,2 cameras x vcloud,gpd, 10 rounds
   A killed run resumes: run the same command again (finished rounds are kept in DIR/rounds).
   --backend B         sim, or hardware: the real arm and cameras through ROS1 (hardware/README.md)
@@ -111,6 +115,7 @@ board: [--board SPEC] [--ppm PIXELS_PER_METRE (default 4000)] --out FILE.png
 training-data: rounds of all backgrounds with 1 and 2 cameras -> grasp images + labels (HDF5)
   --rounds K --per-round M --out FILE.h5 [--seed S >= 100000] [--candidates N] [--geometric-only]
   [--skip-background] (no samples on the empty field's surface) [--dilate] (GPD-style image fill)
+  [--clearance] (step IV's approach and closing-region tests, as the experiment's --clearance)
   [--label-v4] (the issue-4 physics label: no approach sweep, no carry, any held object)
   [--carry-time S] (s of the physics label's carry to the box; 0: lift only)  (default 1.5)
   --jobs J            worker processes over rounds (same file for any J)  (default 1)
@@ -136,7 +141,7 @@ struct Args {
   std::string protocol = "paper", model, weights, scorer = "onnx";
   std::string backend = "sim", hardware_config, image, intrinsics, board, board_pose,
               camera = "camera1";
-  bool assume_yes = false, skip_background = false;
+  bool assume_yes = false, skip_background = false, clearance = false;
   double ppm = 4000;
 };
 
@@ -265,6 +270,8 @@ Args parse(int argc, char** argv) {
       a.assume_yes = true;
     else if (k == "--skip-background")
       a.skip_background = true;
+    else if (k == "--clearance")
+      a.clearance = true;
     else if (k == "--dilate")
       a.dilate = true;
     else if (k == "--label-v4")
@@ -557,10 +564,15 @@ int cmd_training_data(const Args& a) {
   p.physics = !a.geometric_only;
   p.jobs = a.jobs;
   p.skip_background = a.skip_background;
+  if (a.clearance) {
+    p.clearance.approach_sweep = p.physics_params.pregrasp;
+    p.clearance.reject_background_closing = true;
+  }
   p.image.dilate = a.dilate;
   p.physics_params.carry = a.carry_time > 0;
   p.physics_params.carry_time = a.carry_time;
   if (a.label_v4) {
+    p.physics_params.open_ctrl = 0.0;
     p.physics_params.sweep_poses = 0;
     p.physics_params.push_tolerance = 0;
     p.physics_params.carry = false;
@@ -599,6 +611,7 @@ int cmd_experiment(Args a) {
   p.first_seed = a.seed == 1 ? 1000 : a.seed;  // 1 is the render default; experiments evaluate
   p.jobs = a.jobs;
   p.skip_background = a.skip_background;
+  p.clearance = a.clearance;
   p.scorer = a.scorer;
   p.oracle_k = a.oracle_k;
   p.validate();
@@ -652,6 +665,10 @@ int cmd_experiment(Args a) {
                       ? (fs::path(VGRASP_SOURCE_DIR) / "models/classifier/lenet_15ch.onnx").string()
                       : a.model;
   ds.params.perception.candidates.num_candidates = a.candidates;
+  if (a.clearance) {
+    ds.params.perception.candidates.approach_sweep = ds.params.pregrasp;
+    ds.params.perception.candidates.reject_background_closing = true;
+  }
   if (!a.weights.empty()) {
     const auto v = numbers("--weights", a.weights);
     if (v.size() != 4)

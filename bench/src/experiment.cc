@@ -101,6 +101,7 @@ RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
             {"objects_placed", r.objects_placed()},
             {"completeness", P}};
   if (p.skip_background) head["skip_background"] = true;  // absent: the paper's method
+  if (p.clearance) head["clearance"] = true;              // absent: GPD's final-pose test only
   head["scorer"] = p.scorer;
   if (p.scorer == "oracle-physics") head["oracle_k"] = p.oracle_k;
   log.trials.push_back(head.dump());
@@ -123,7 +124,10 @@ RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
       Rng rng(seed, 1000 + 16 * static_cast<uint64_t>(trial) + static_cast<uint64_t>(detection));
       const auto t0 = clk::now();
       DetectionContext ctx;
-      ctx.background = p.skip_background ? r.background() : nullptr;
+      ctx.background = p.skip_background || p.clearance ? r.background() : nullptr;
+      if (p.clearance && !ctx.background)
+        throw Error("experiment: --clearance needs the empty field, which the '" + be.name() +
+                    "' backend cannot give");
       std::unique_ptr<GraspScorer> oracle;
       if (p.scorer != "onnx") {
         // Ground truth as it is now (objects removed or moved by earlier attempts).
@@ -292,12 +296,21 @@ int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams&
       std::string first;
       std::getline(in, first);
       std::string was = "onnx";
+      bool was_clearance = false;
       try {
         const json h = json::parse(first);
-        if (h.value("event", "") == "round") was = h.value("scorer", "onnx");
+        if (h.value("event", "") == "round") {
+          was = h.value("scorer", "onnx");
+          was_clearance = h.value("clearance", false);
+        }
       } catch (const std::exception&) {
         throw input_error(f, "line 1", "not a JSON round record");
       }
+      if (was_clearance != p.clearance)
+        throw input_error(f, "clearance",
+                          std::string("this round ran ") + (was_clearance ? "with" : "without") +
+                              " --clearance, this run " + (p.clearance ? "with" : "without") +
+                              " it; use another --out folder");
       if (was != p.scorer)
         throw input_error(f, "scorer",
                           "this round was scored by '" + was + "', this run asks for '" + p.scorer +

@@ -8,6 +8,7 @@
 
 #include "vgrasp/core/background.h"
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/hand_clearance.h"
 #include "vgrasp/core/point_grid.h"
 
 namespace vgrasp {
@@ -74,6 +75,10 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
                                                 std::vector<Eigen::Vector3f>* normals_out) {
   if (p.num_orientations <= 0 || p.num_finger_placements <= 0)
     throw Error("candidates: num_orientations and num_finger_placements must be positive");
+  if (p.reject_background_closing && !p.background)
+    throw Error("candidates: reject_background_closing needs the background model");
+  if (p.approach_sweep < 0 || p.max_closing_gap < 0)
+    throw Error("candidates: approach_sweep and max_closing_gap must be >= 0 (0: off)");
   if (p.samples() <= 0)
     throw Error("candidates: num_candidates (N, hand poses) must be at least num_orientations (" +
                 std::to_string(p.num_orientations) + "), got " + std::to_string(p.num_candidates));
@@ -165,6 +170,7 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
 
   // Hand search per sample.
   std::vector<std::vector<GraspCandidate>> per_sample(static_cast<size_t>(n));
+  std::vector<int> cleared_away(static_cast<size_t>(n), 0);
   parallel_for(n, p.threads, [&](int si) {
     const Eigen::Vector3f s = P[samples[si].point];
     const Eigen::Vector3d nrm = samples[si].normal, axis = samples[si].axis;
@@ -255,13 +261,25 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
       gc.closing_points = best.closing;
       gc.sample_index = si;
       gc.orientation = oi;
+      if (p.clearance_tests()) {
+        const HandClearance hc =
+            hand_clearance(grid, gc, g, p.palm_thickness, p.approach_sweep,
+                           p.reject_background_closing ? p.background : nullptr);
+        if ((p.approach_sweep > 0 && hc.approach_blocked) ||
+            (p.max_closing_gap > 0 && hc.closing_gap > p.max_closing_gap) ||
+            hc.closing_on_background > 0) {
+          ++cleared_away[si];
+          continue;
+        }
+      }
       per_sample[si].push_back(gc);
     }
   });
   for (auto& v : per_sample) out.insert(out.end(), v.begin(), v.end());
   st.frames_estimated = n;
   st.hands_evaluated = n * p.num_orientations;
-  st.collision_free = static_cast<int>(out.size());
+  for (int k : cleared_away) st.clearance_rejected += k;
+  st.collision_free = static_cast<int>(out.size()) + st.clearance_rejected;
   st.seconds_normals = std::chrono::duration<double>(t1 - t0).count();
   st.seconds_search = std::chrono::duration<double>(clk::now() - t1).count();
   if (stats) *stats = st;

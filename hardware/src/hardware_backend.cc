@@ -168,7 +168,7 @@ bench::AttemptResult HardwareBackend::execute_plan(const SelectedGrasp& grasp) {
   Eigen::Isometry3d T_pre = plan.T_grasp;
   T_pre.translation() -= exec_.pregrasp * approach;
 
-  I.arm->move_fingers(cfg_.finger_open);
+  I.arm->move_fingers(cfg_.finger_preshape);
   std::vector<JointVector> to_pre = plan.to_pre.waypoints;
   follow(to_pre);
   line(T_pre, exec_.pregrasp * approach);

@@ -86,6 +86,7 @@ HardwareConfig load_hardware_config(const std::string& path) {
   c.joint_state_timeout = get(y, path, "joint_state_timeout", c.joint_state_timeout);
   c.finger_open = get(y, path, "finger_open", c.finger_open);
   c.finger_closed = get(y, path, "finger_closed", c.finger_closed);
+  c.finger_preshape = get(y, path, "finger_preshape", c.finger_preshape);
   c.empty_share = get(y, path, "empty_share", c.empty_share);
   c.confirm_first_motion = get(y, path, "confirm_first_motion", c.confirm_first_motion);
   for (const char* f : {"frame_timeout", "server_timeout", "action_timeout", "joint_state_timeout"})
@@ -93,6 +94,9 @@ HardwareConfig load_hardware_config(const std::string& path) {
   if (c.finger_open < 0 || !(c.finger_closed > c.finger_open) || c.finger_closed > 7000)
     throw input_error(path, "finger_closed",
                       "expected 0 <= finger_open < finger_closed <= 7000 turns (KG-2)");
+  if (!(c.finger_preshape >= c.finger_open && c.finger_preshape < c.finger_closed))
+    throw input_error(path, "finger_preshape",
+                      "expected finger_open <= finger_preshape < finger_closed turns");
   if (!(c.empty_share > 0.5 && c.empty_share < 1))
     throw input_error(path, "empty_share", "expected a share in (0.5, 1)");
   const YAML::Node cams = y["cameras"];

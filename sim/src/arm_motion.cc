@@ -9,10 +9,12 @@
 #include <ompl/util/Console.h>
 
 #include <cmath>
+#include <string>
 
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/random.h"
 #include "vgrasp/sim/arm_kinematics.h"
+#include "vgrasp/sim/hand_frame.h"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -46,6 +48,14 @@ ArmCollisionChecker::~ArmCollisionChecker() { mj_deleteData(impl_->d); }
 
 void ArmCollisionChecker::sync(const World& world) {
   mj_copyData(impl_->d, impl_->m, world.data());
+  // The hand is checked pre-shaped (hand_frame.h), as it travels to and along the approach,
+  // whatever the fingers do in the world now (fully open after a release they splay 21 cm wide).
+  for (const char* name : {"finger_1", "finger_2", "finger_tip_1", "finger_tip_2"}) {
+    const int j = mj_name2id(impl_->m, mjOBJ_JOINT, name);
+    if (j < 0) continue;  // a model without the KG-2's fingers
+    const bool tip = std::string(name).find("tip") != std::string::npos;
+    impl_->d->qpos[impl_->m->jnt_qposadr[j]] = tip ? 0.0 : kPreshapeCtrl;
+  }
 }
 
 bool ArmCollisionChecker::in_collision(const JointVector& q, int ignore_object,

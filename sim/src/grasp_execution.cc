@@ -236,7 +236,7 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
   const Eigen::Vector3d target_start =
       target ? Eigen::Vector3d(world.object_pose(*target).translation()) : Eigen::Vector3d::Zero();
 
-  arm.set_gripper(0.0);
+  arm.set_gripper(p.open_ctrl);
   arm.follow(to_pre->waypoints, p.joint_speed, 0.2, watch_collisions);
   const std::vector<JointVector>& in = plan.approach;
   // Cartesian moves in 8 segments of known length: timed by the approach speed.

@@ -108,7 +108,15 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
     d->mocap_quat[4 * mocap + 2] = q.y();
     d->mocap_quat[4 * mocap + 3] = q.z();
   };
-  d->ctrl[grip] = 0.0;
+  // The pre-shape (hand_frame.h): fingers placed at it, at rest, and held there by the actuator.
+  d->ctrl[grip] = p.open_ctrl;
+  for (const char* name : {"finger_1", "finger_2", "finger_tip_1", "finger_tip_2"}) {
+    const int j = mj_name2id(m, mjOBJ_JOINT, name);
+    if (j < 0) throw Error(std::string("physics label: the free KG-2 has no joint ") + name);
+    const bool tip = std::string(name).find("tip") != std::string::npos;
+    d->qpos[m->jnt_qposadr[j]] = tip ? 0.0 : p.open_ctrl;  // tips unbent
+    d->qvel[m->jnt_dofadr[j]] = 0.0;
+  }
 
   // Step 2: the approach swept kinematically with the fingers as they are (open), against
   // everything but the target.

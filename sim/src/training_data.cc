@@ -8,6 +8,7 @@
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/background.h"
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/hand_clearance.h"
 #include "vgrasp/core/perception.h"
 #include "vgrasp/core/worker_processes.h"
 #include "vgrasp/sim/ground_truth.h"
@@ -20,7 +21,9 @@ namespace {
 struct Examples {
   std::vector<uint8_t> images;
   std::vector<int8_t> physics, geometric, cameras, background, on_background, outcome;
-  std::vector<int16_t> target;
+  std::vector<int16_t> target, closing_on_background;
+  std::vector<int8_t> approach_blocked;
+  std::vector<float> closing_gap;
   std::vector<double> poses;
   std::vector<uint64_t> seeds;
   size_t n = 0;
@@ -51,6 +54,9 @@ void write_h5(const std::string& path, const Examples& e, const GraspImageParams
   put("on_background", H5T_NATIVE_INT8, {n}, e.on_background.data());
   put("physics_outcome", H5T_NATIVE_INT8, {n}, e.outcome.data());
   put("target_object", H5T_NATIVE_INT16, {n}, e.target.data());
+  put("approach_blocked", H5T_NATIVE_INT8, {n}, e.approach_blocked.data());
+  put("closing_gap", H5T_NATIVE_FLOAT, {n}, e.closing_gap.data());
+  put("closing_on_background", H5T_NATIVE_INT16, {n}, e.closing_on_background.data());
   H5Fclose(f);
   if (!ok) {
     std::remove(tmp.c_str());
@@ -91,6 +97,9 @@ void append_h5(const std::string& path, Examples& e, const GraspImageParams& ip)
   get("on_background", H5T_NATIVE_INT8, e.on_background, 1);
   get("physics_outcome", H5T_NATIVE_INT8, e.outcome, 1);
   get("target_object", H5T_NATIVE_INT16, e.target, 1);
+  get("approach_blocked", H5T_NATIVE_INT8, e.approach_blocked, 1);
+  get("closing_gap", H5T_NATIVE_FLOAT, e.closing_gap, 1);
+  get("closing_on_background", H5T_NATIVE_INT16, e.closing_on_background, 1);
   H5Fclose(f);
   if (!ok) throw Error(path + ": reading the worker's HDF5 shard failed");
   e.n += n;
@@ -135,9 +144,15 @@ void generate_rounds(const TrainingDataParams& p, int r0, int r1, Examples& ex, 
     pp.candidates.num_candidates = p.candidates;
     pp.apply_visibility_filters = false;
     if (p.skip_background) pp.candidates.background = bg.get();
+    pp.candidates.approach_sweep = p.clearance.approach_sweep;
+    pp.candidates.max_closing_gap = p.clearance.max_closing_gap;
+    pp.candidates.reject_background_closing = p.clearance.reject_background_closing;
+    if (p.clearance.reject_background_closing) pp.candidates.background = bg.get();
     Rng rng(seed, 11);
     const PerceptionResult res = perceive(obs.frames, pp, rng);
     const GraspImageMaker maker(res.mapped_cloud, res.normals, *res.map, pp.gripper, p.image);
+    // The clearance of every example, recorded whether or not step IV applied the tests.
+    const PointGrid grid(res.mapped_cloud.points, pp.workspace, 0.01);
 
     // Ground truth of the round's objects (primitive ones) for the geometric label.
     SurfaceSamples truth;
@@ -185,6 +200,11 @@ void generate_rounds(const TrainingDataParams& p, int r0, int r1, Examples& ex, 
           target ? static_cast<int16_t>(world.objects()[static_cast<size_t>(target - 1)].pool_index)
                  : int16_t{-1});
       ex.on_background.push_back(static_cast<int8_t>(bg->near(c.sample.cast<float>())));
+      const HandClearance hc = hand_clearance(grid, c, pp.gripper, pp.candidates.palm_thickness,
+                                              p.physics_params.pregrasp, bg.get());
+      ex.approach_blocked.push_back(static_cast<int8_t>(hc.approach_blocked));
+      ex.closing_gap.push_back(static_cast<float>(hc.closing_gap));
+      ex.closing_on_background.push_back(static_cast<int16_t>(hc.closing_on_background));
       for (int i = 0; i < 4; ++i)
         for (int j = 0; j < 4; ++j) ex.poses.push_back(c.T_world_hand.matrix()(i, j));
       ex.seeds.push_back(seed);

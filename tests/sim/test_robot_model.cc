@@ -9,8 +9,13 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 #include <memory>
 #include <string>
+#include <vector>
+
+#include "vgrasp/core/gripper.h"
+#include "vgrasp/sim/hand_frame.h"
 
 using Eigen::Matrix3d;
 using Eigen::Matrix4d;
@@ -127,4 +132,66 @@ TEST(RobotModel, TcpSitsBetweenTheFingerPadsWhenTheyAreParallel) {
   const Eigen::Vector3d mid = 0.5 * (a + b);
   EXPECT_LT((t - mid).norm(), 0.01);
   EXPECT_GT((a - b).norm(), 0.04);  // open enough for the pool's objects
+}
+
+namespace {
+
+// The corners of a box geom in the hand frame (core/gripper.h) of the KG-2 on link_6.
+std::vector<Eigen::Vector3d> corners_in_hand(const mjModel* m, const mjData* d, const char* geom) {
+  const int g = mj_name2id(m, mjOBJ_GEOM, geom), b6 = mj_name2id(m, mjOBJ_BODY, "link_6");
+  Eigen::Isometry3d T_world_link6 = Eigen::Isometry3d::Identity(), T_world_geom = T_world_link6;
+  T_world_link6.translation() = Eigen::Vector3d(d->xpos + 3 * b6);
+  T_world_link6.linear() =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b6);
+  T_world_geom.translation() = Eigen::Vector3d(d->geom_xpos + 3 * g);
+  T_world_geom.linear() =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g);
+  const vgrasp::GripperGeometry gg;
+  const Eigen::Isometry3d T_hand_geom =
+      (T_world_link6 * vgrasp::sim::T_link6_hand(gg)).inverse() * T_world_geom;
+  std::vector<Eigen::Vector3d> out;
+  const Eigen::Vector3d half(m->geom_size + 3 * g);
+  for (int c = 0; c < 8; ++c)
+    out.push_back(T_hand_geom * Eigen::Vector3d((c & 1 ? 1 : -1) * half.x(),
+                                                (c & 2 ? 1 : -1) * half.y(),
+                                                (c & 4 ? 1 : -1) * half.z()));
+  return out;
+}
+
+}  // namespace
+
+// The hand the candidates are tested with (GripperGeometry: finger boxes at |y| in [a/2, a/2 + w],
+// x in [0, depth]) must be the hand the arm and the labels approach with: at the pre-shape the
+// pads' inner faces clear the modelled aperture and reach nearly the modelled depth, staying
+// within a centimetre of the modelled finger box; fully open they lie wholly outside it.
+TEST(RobotModel, ThePreshapeIsTheModelledHandAndFullyOpenIsNot) {
+  Robot r;
+  const vgrasp::GripperGeometry g;
+  const int f1 = r.m->jnt_qposadr[mj_name2id(r.m.get(), mjOBJ_JOINT, "finger_1")];
+  const int f2 = r.m->jnt_qposadr[mj_name2id(r.m.get(), mjOBJ_JOINT, "finger_2")];
+  double z_max = 0;
+  auto pads_at = [&](double angle, double& inner, double& outer, double& x_max, double& x_min) {
+    r.d->qpos[f1] = r.d->qpos[f2] = angle;
+    mj_kinematics(r.m.get(), r.d.get());
+    inner = 1e9, outer = 0, x_max = -1e9, x_min = 1e9;
+    for (const char* pad : {"finger_1_pad", "finger_2_pad"})
+      for (const auto& p : corners_in_hand(r.m.get(), r.d.get(), pad)) {
+        inner = std::min(inner, std::fabs(p.y()));
+        outer = std::max(outer, std::fabs(p.y()));
+        x_max = std::max(x_max, p.x());
+        x_min = std::min(x_min, p.x());
+        z_max = std::max(z_max, std::fabs(p.z()));
+      }
+  };
+  double inner, outer, x_max, x_min;
+  pads_at(vgrasp::sim::kPreshapeCtrl, inner, outer, x_max, x_min);
+  EXPECT_GE(inner, g.max_aperture / 2);  // the modelled aperture is free between the pads
+  EXPECT_LE(inner, g.max_aperture / 2 + 0.003);
+  EXPECT_LE(outer, g.max_aperture / 2 + g.finger_width + 0.01);
+  EXPECT_LE(z_max, g.height / 2 + 0.004);
+  EXPECT_GT(x_max, 0.9 * g.depth);
+  EXPECT_LT(x_max, g.depth + 0.005);
+  pads_at(0.0, inner, outer, x_max, x_min);
+  EXPECT_GT(inner, g.max_aperture / 2 + g.finger_width);  // splayed: beside every modelled finger
+  EXPECT_LT(x_max, 0.5 * g.depth);
 }

@@ -50,6 +50,10 @@ struct ExperimentParams {
   // Step IV skips samples on the background (Round::background(); core/background.h). Not the
   // paper's method: an extension, recorded in the round record, off by default.
   bool skip_background = false;
+  // Step IV's clearance tests (core/hand_clearance.h: the swept approach, no closing on the
+  // background; samples off the background too). The detectors' CandidateParams must carry them
+  // (the CLI's --clearance sets both); recorded in the round record, off by default (issue 13).
+  bool clearance = false;
   // Step VI: "onnx" (the detector's own classifier) or an oracle from the round's ground truth,
   // rebuilt at every detection (Round::oracle; core/grasp_scorer.h). Recorded in every record.
   std::string scorer = "onnx";

@@ -61,6 +61,16 @@ struct CandidateParams {
   // Samples on the background are skipped when set (background.h; not owned; an extension of
   // GPD's table-plane rule to the steps and pillars, off by default as in the paper).
   const class BackgroundModel* background = nullptr;
+  // Issue 13's tests of the approach and the closing region (hand_clearance.h), all off by
+  // default: GPD and the paper test the final pose only.
+  double approach_sweep = 0.0;   // m: the open hand swept back this far (the pre-grasp distance)
+                                 // must hit no point
+  double max_closing_gap = 0.0;  // m: closing points may leave no wider gap along the closing
+                                 // axis (two things between the pads)
+  bool reject_background_closing = false;  // no closing point on `background` (needs it)
+  bool clearance_tests() const {
+    return approach_sweep > 0 || max_closing_gap > 0 || reject_background_closing;
+  }
   double friction_cone = 20.0 * M_PI / 180.0;  // GPD friction_coeff 20° (antipodal label)
   double antipodal_band = 0.003;               // m, GPD's extremal band
   int antipodal_min_points = 3;                // GPD min_viable is 6 on its 3 mm voxels of dense
@@ -69,10 +79,11 @@ struct CandidateParams {
 };
 
 struct CandidateStats {
-  int samples = 0;           // points drawn (including those with no usable frame)
-  int frames_estimated = 0;  // samples with a usable Darboux frame
-  int hands_evaluated = 0;   // framed samples x orientations: N as the paper counts it
-  int collision_free = 0;    // hands that passed the collision and closing-region tests
+  int samples = 0;             // points drawn (including those with no usable frame)
+  int frames_estimated = 0;    // samples with a usable Darboux frame
+  int hands_evaluated = 0;     // framed samples x orientations: N as the paper counts it
+  int collision_free = 0;      // hands that passed the collision and closing-region tests
+  int clearance_rejected = 0;  // of the hands that passed those, removed by the clearance tests
   double seconds_normals = 0, seconds_search = 0;
 };
 

@@ -27,6 +27,11 @@ struct GripperGeometry {
   // at the palm of the gripper" (§3.1, Fig. 9), so it sits depth - palm_to_tip = 2.8 cm behind
   // the hand frame's origin (GPD's "bottom" plane, where the usable finger length starts).
   double palm_to_tip = 0.088;
+  // The KG-2's body behind the palm face, as a cylinder about the approach axis (models/mico2_kg2:
+  // hand_col, radius 38 mm, 0.1 m long behind palm_col's face): only the approach test
+  // (hand_clearance.h) uses it — GPD's final-pose test checks a thin palm slab.
+  double wrist_radius = 0.038;
+  double wrist_length = 0.10;
   // Outer width of the open hand: aperture plus both fingers.
   double outer_diameter() const { return max_aperture + 2.0 * finger_width; }
   // Radius of a sphere that covers the open hand about its closing-region centre — the paper's

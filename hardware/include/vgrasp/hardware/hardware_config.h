@@ -44,6 +44,10 @@ struct HardwareConfig {
   double joint_state_timeout = 1.0;  // s without out/joint_state -> fault
   // KG-2 finger positions in turns (facts §2: 0 open, about 6800 closed, tolerance 64).
   double finger_open = 0, finger_closed = 6800;
+  // The pre-shape before the approach: the hand step IV models (sim/hand_frame.h kPreshapeCtrl,
+  // 0.649 of 1.51 rad, mapped linearly onto the turns; check on the real hand that the pads'
+  // inner faces are ~86 mm apart). Fully open, the KG-2's fingers splay beside the modelled ones.
+  double finger_preshape = 2923;
   // Closing that ends above this share of finger_closed found nothing between the fingers.
   double empty_share = 0.95;
   bool confirm_first_motion = true;

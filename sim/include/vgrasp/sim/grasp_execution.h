@@ -12,6 +12,7 @@
 #include "vgrasp/core/gripper.h"
 #include "vgrasp/core/kinematics.h"
 #include "vgrasp/sim/arm_motion.h"
+#include "vgrasp/sim/hand_frame.h"
 #include "vgrasp/sim/world.h"
 
 namespace vgrasp::sim {
@@ -32,10 +33,11 @@ struct ExecutionParams {
   double approach_speed = 0.05;  // m/s along the approach and the lift
   double close_time = 0.8;       // s
   double close_ctrl = 1.45;      // rad, the gripper command when closed (range 0..1.51)
-  double lift = 0.10;            // m straight up after closing
-  double drop_height = 0.08;     // m of the palm above the box rim (fingertips 2 cm above it)
-  double open_time = 0.6;        // s with the fingers opening over the box
-  double settle_time = 0.4;      // s after release before judging
+  double open_ctrl = kPreshapeCtrl;  // rad, the pre-shape for the approach (hand_frame.h)
+  double lift = 0.10;                // m straight up after closing
+  double drop_height = 0.08;         // m of the palm above the box rim (fingertips 2 cm above it)
+  double open_time = 0.6;            // s with the fingers opening over the box
+  double settle_time = 0.4;          // s after release before judging
   // true: once the fingers have opened, the arm holds still until the released object rests
   // (speed below rest_speed for rest_time, at most max_rest_wait), the outcome is judged, and the
   // arm is put back at the park pose without simulating the way home (its path was planned

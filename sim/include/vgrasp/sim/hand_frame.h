@@ -13,6 +13,15 @@ namespace vgrasp::sim {
 // base, two phalanges of 0.044 m: the fingertips of parallel fingers are 0.2028 m below the base.
 constexpr double kTipDepth = 0.11482 + 0.088;
 
+// The gripper command (mean proximal angle, rad) the hand opens to before a grasp: the pre-shape
+// at which the KG-2 is the hand core/gripper.h models — pads' inner faces 86 mm apart (>=
+// max_aperture) and reaching 57 mm past the palm plane (depth 60 mm). Fully open (0 rad) the
+// fingers splay: the pads sit 66-106 mm off the hand axis and end 25 mm past the palm plane,
+// outside every finger box the candidates were tested with; that made 44 % of random candidates
+// collide on the approach and many close on a neighbour (issue 13; measured by the test
+// HandFrame.ThePreshapeIsTheModelledHandAndFullyOpenIsNot).
+constexpr double kPreshapeCtrl = 0.649;
+
 // T_link6_hand: hand x (approach) = link_6 -z, hand y (closing) = link_6 y, hand z = link_6 x; the
 // palm plane sits g.depth above the fingertips.
 inline Eigen::Isometry3d T_link6_hand(const GripperGeometry& g) {

@@ -25,14 +25,16 @@
 namespace vgrasp::sim {
 
 struct PhysicsLabelParams {
-  double pregrasp = 0.06;      // m back along the approach (as ExecutionParams::pregrasp)
-  double approach_time = 0.4;  // s to move in
-  double close_time = 0.6;     // s to close
-  double close_ctrl = 1.45;    // rad, the gripper command when closed (range 0..1.51)
-  double lift = 0.10;          // m (as ExecutionParams::lift; VGN lifts 10 cm)
-  double lift_time = 0.8;      // s
-  double hold_time = 0.4;      // s held still at the top, and again after the carry
-  double min_rise = 0.05;      // m the object must rise with the hand
+  double pregrasp = 0.06;            // m back along the approach (as ExecutionParams::pregrasp)
+  double approach_time = 0.4;        // s to move in
+  double close_time = 0.6;           // s to close
+  double close_ctrl = 1.45;          // rad, the gripper command when closed (range 0..1.51)
+  double open_ctrl = kPreshapeCtrl;  // rad, the pre-shape before the approach (hand_frame.h);
+                                     // 0: fully open (the issue-4 label)
+  double lift = 0.10;                // m (as ExecutionParams::lift; VGN lifts 10 cm)
+  double lift_time = 0.8;            // s
+  double hold_time = 0.4;            // s held still at the top, and again after the carry
+  double min_rise = 0.05;            // m the object must rise with the hand
   // The approach sweep (step 2): poses along the line, and the overlap counted as a collision
   // (ExecutionParams::penetration). sweep_poses = 0 switches the check off (the issue-4 label).
   int sweep_poses = 9;

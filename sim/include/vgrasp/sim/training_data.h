@@ -34,6 +34,12 @@ struct TrainingDataParams {
   // Skip samples on the background (the empty field's cells, core/background.h) as the
   // detectors' --skip-background does; every example records whether its sample is on it.
   bool skip_background = false;
+  // Step IV's clearance tests (hand_clearance.h) applied before the examples are drawn; each
+  // example records its clearance (approach_blocked, closing_gap, closing_on_background) anyway.
+  struct Clearance {
+    double approach_sweep = 0.0, max_closing_gap = 0.0;
+    bool reject_background_closing = false;
+  } clearance;
   int jobs = 1;          // worker processes over rounds; the file is the same for any count
   bool progress = true;  // a progress line on stderr when it is a terminal
 };
@@ -57,7 +63,9 @@ struct TrainingDataStats {
 // background int8 [n] (the scene's background type), on_background int8 [n] (the sample lies on
 // the empty field's surface), target_object int16 [n] (pool index of the object the grasp aims
 // at, grasp_target(); -1: none), physics_outcome int8 [n] (index in kPhysicsOutcomes; -1: not
-// computed)); written to PATH.tmp and renamed. Deterministic per parameters.
+// computed), approach_blocked int8 [n], closing_gap float32 [n] (m), closing_on_background int16
+// [n] (hand_clearance.h, with the pre-grasp distance and the empty field)); written to PATH.tmp and
+// renamed. Deterministic per parameters.
 TrainingDataStats generate_training_data(const TrainingDataParams& p, const std::string& path);
 
 }  // namespace vgrasp::sim
