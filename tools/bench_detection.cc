@@ -11,12 +11,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <valgrind/callgrind.h>
 
 #include "bench_util.h"
+#include "vgrasp/core/background.h"
 #include "vgrasp/core/classifier.h"
 #include "vgrasp/core/detector.h"
 #include "vgrasp/sim/egl_context.h"
@@ -64,16 +66,29 @@ int main(int argc, char** argv) {
   if (argc == 6 && std::string(argv[1]) == "--profile")
     return profile_one(root, argv[2], std::atoi(argv[3]), argv[4],
                        static_cast<uint64_t>(std::atoll(argv[5])));
-  // vgrasp_bench_detection [ROUNDS] [--only SCENE CAMERAS]: all six settings, or one.
-  const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 5;
+  // vgrasp_bench_detection [ROUNDS] [--clearance] [--only SCENE CAMERAS]: all six settings, or
+  // one; --clearance as `vgrasp experiment --clearance` (core/hand_clearance.h).
+  std::vector<std::string> args(argv + 1, argv + argc);
+  bool clearance = false;
+  for (size_t i = 0; i < args.size(); ++i)
+    if (args[i] == "--clearance") {
+      clearance = true;
+      args.erase(args.begin() + static_cast<long>(i));
+      break;
+    }
+  const int reps = !args.empty() ? std::max(3, std::atoi(args[0].c_str())) : 5;
   std::vector<std::string> scenes = {"steps", "pillars", "tabletop"};
   std::vector<int> cam_counts = {1, 2};
-  if (argc == 5 && std::string(argv[2]) == "--only") {
-    scenes = {argv[3]};
-    cam_counts = {std::atoi(argv[4])};
+  if (args.size() == 4 && args[1] == "--only") {
+    scenes = {args[2]};
+    cam_counts = {std::atoi(args[3].c_str())};
   }
   const GraspClassifier clf(root + "/models/classifier/lenet_15ch.onnx", 15, 60, 2);
   DetectorParams dp;
+  if (clearance) {
+    dp.perception.candidates.approach_sweep = dp.pregrasp;
+    dp.perception.candidates.reject_background_closing = true;
+  }
   const ClassifierScorer scorer(clf, dp.perception.gripper);
   const Detector dets[] = {{DetectorKind::VCloud, dp, scorer},
                            {DetectorKind::Gpd, dp, scorer},
@@ -82,8 +97,9 @@ int main(int argc, char** argv) {
   std::printf(
       "vgrasp detection benchmark: N = %d hand poses, %d rounds (seeds 300..) per setting, "
       "medians (seconds; I-V = map + normals + search + filters; counts: collision-free hands, "
-      "step V survivors, images classified, positive, positive and reachable)\n\n",
-      dp.perception.candidates.num_candidates, reps);
+      "step V survivors, images classified, positive, positive and reachable)%s\n\n",
+      dp.perception.candidates.num_candidates, reps,
+      clearance ? "; with step IV's clearance tests (--clearance)" : "");
   std::printf("%-9s %4s %-14s %7s %7s %7s %7s %7s %7s %7s %7s %7s %6s %6s %6s %6s %6s\n", "scene",
               "cams", "detector", "total", "I-V", "map", "normals", "search", "filters", "images",
               "clf", "VII", "cand", "step V", "scored", "good", "reach");
@@ -99,10 +115,22 @@ int main(int argc, char** argv) {
         sim::World world(cfg, pool, static_cast<uint64_t>(300 + i));
         sim::SimBackend be(world, egl);
         const auto obs = be.observe();
+        std::unique_ptr<BackgroundModel> bg;
+        DetectionContext ctx;
+        if (clearance) {
+          // The empty field of the same seed, seen by the same cameras (as sim_round.cc).
+          sim::WorldOptions eo;
+          eo.num_objects = 0;
+          sim::World empty(cfg, pool, static_cast<uint64_t>(300 + i), eo);
+          sim::SimBackend eb(empty, egl);
+          bg = std::make_unique<BackgroundModel>(eb.observe().frames, dp.perception.workspace);
+          ctx.background = bg.get();
+        }
         std::optional<SelectedGrasp> vbest;
         for (int k = 0; k < 3; ++k) {
           Rng rng(300 + i, 5);
-          const Detection d = dets[k].detect(obs.frames, be.kinematics(), be.joints(), rng);
+          const Detection d =
+              dets[k].detect(obs.frames, be.kinematics(), be.joints(), rng, ctx);
           const auto& s = d.stages;
           const auto& r = d.perception;
           const double v[kCols] = {s.seconds_total,
