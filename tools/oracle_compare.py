@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Sets Table 2 runs that differ only in their step VI scorer side by side with the paper's Table 2
-(success rate; objects removed; share reaching the scorer), from each folder's table2.csv (written
-by `vgrasp experiment` / `vgrasp table2`). Used for bench/ORACLE.md.
+(success rate; objects removed, with 95 % intervals where the folder's table has them), from each
+folder's table2.csv (written by `vgrasp experiment` / `vgrasp table2`). Used for bench/ORACLE.md
+and bench/TABLE2.md.
 
 usage: tools/oracle_compare.py LABEL=DIR [LABEL=DIR ...]
        tools/oracle_compare.py --counts DIR    mean counts per detection, per stage, from
@@ -73,7 +74,11 @@ def main():
         r = rows.get(k)
         if r is None:
             return "–"
-        return "%.1f %%" % (scale * float(r[field]))
+        text = "%.1f %%" % (scale * float(r[field]))
+        if r.get(field + "_lo95"):  # the 95 % Wilson interval, where the table has it
+            text += " [%.0f–%.0f]" % (scale * float(r[field + "_lo95"]),
+                                      scale * float(r[field + "_hi95"]))
+        return text
 
     head = ["background", "cameras", "method"]
     head += ["success: " + n for n, _ in runs] + ["success: paper"]
