@@ -3,12 +3,13 @@
 # simulation — steps background, one camera, the paper's method (vcloud) against the reference
 # (gpd), 2 rounds of 5 trials each on evaluation seeds 1000.. — and print its Table 2. A few
 # minutes on 2 cores. Extra arguments go to `vgrasp experiment` (e.g. --rounds 10 --trials 10, or
-# --full for the paper's 12 stages; see tools/table2.sh).
+# --full for the paper's 12 stages; see tools/table2.sh). Both detectors run with step IV's
+# clearance tests (--clearance), the candidates the shipped classifier was trained on.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./tools/build.sh release >/dev/null
 out=out/quickstart
 rm -rf "$out"  # a fresh run each time (an experiment resumes from its folder otherwise)
 ./build/release/tools/vgrasp experiment --backgrounds steps --cameras 1 --detectors vcloud,gpd \
-  --rounds 2 --trials 5 --jobs 2 --out "$out" "$@"
+  --rounds 2 --trials 5 --clearance --jobs 2 --out "$out" "$@"
 /usr/bin/python3 tools/plot_results.py "$out" >/dev/null && echo "figures: $out/fig15_success.png, fig16_time.png, fig17_removed.png"

@@ -3,11 +3,13 @@
 # 10 trials each (paper §4.2), evaluation seeds 1000..1009, two worker processes. Resumes when run
 # again after an interruption (results/table2/rounds keeps the finished rounds). Writes
 # results/table2/{trials.jsonl, timings.jsonl, table2.md, table2.csv, failures.md, fig15-17}.
+# Both detectors run with step IV's clearance tests (--clearance, core/hand_clearance.h), the
+# candidates the shipped classifier was trained on (models/classifier/README.md, issue 13).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./tools/build.sh release >/dev/null
 out=${OUT:-results/table2}
 start=$(date +%s)
-./build/release/tools/vgrasp experiment --full --jobs 2 --out "$out" "$@"
+./build/release/tools/vgrasp experiment --full --clearance --jobs 2 --out "$out" "$@"
 /usr/bin/python3 tools/plot_results.py "$out"
 echo "wall time: $(( $(date +%s) - start )) s"
