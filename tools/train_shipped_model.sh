@@ -9,7 +9,8 @@
 #   100100..100249  training scenes (80 random samples per round)
 # Physics labels throughout (the geometric label agrees with them too poorly to train on).
 # Examples aimed at the six held-out objects never train; they are reported apart.
-# About 45 min of data with 2 worker processes + ~10 min of training on 2 cores.
+# About 65 min of data with 2 worker processes (3,514 s for the training block) + ~12 min of
+# training on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 install=0
