@@ -40,6 +40,7 @@ set(VGRASP_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(core)
 add_subdirectory(bench)
+add_subdirectory(world_model)
 add_subdirectory(sim)
 # hardware/ needs OpenCV contrib (aruco) and, for the ROS part, Debian's ROS1 packages.
 find_package(OpenCV 4.6 REQUIRED COMPONENTS aruco calib3d)
@@ -48,4 +49,17 @@ add_subdirectory(tools)
 if(VGRASP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# The rooms' link rules (DESIGN.md §2), from the targets as configured: written for the suite's
+# test_link_rooms, and enforced here for the one that matters most to a lab with a real arm.
+include(cmake/link_rooms.cmake)
+vgrasp_write_link_closures(${CMAKE_BINARY_DIR}/link_closures.txt
+  vgrasp_core vgrasp_core_pcl vgrasp_bench vgrasp_world_model vgrasp_sim vgrasp_hardware vgrasp
+  test_core test_world test_hardware)
+if(TARGET vgrasp_hardware)
+  vgrasp_link_closure(vgrasp_hardware hw_links)
+  if("vgrasp_sim" IN_LIST hw_links)
+    message(FATAL_ERROR "hardware/ links the simulator (vgrasp_sim); it may link the world model only")
+  endif()
 endif()

@@ -18,6 +18,7 @@ add_library(vgrasp_core
   src/classifier.cc
   src/grasp_scorer.cc
   src/kinematics.cc
+  src/grasp_motion.cc
   src/cost_function.cc
   src/detector.cc
   src/worker_processes.cc

@@ -14,7 +14,7 @@ if(NOT VGRASP_HARDWARE)
   return()
 endif()
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(ROS IMPORTED_TARGET roscpp actionlib sensor_msgs geometry_msgs actionlib_msgs
+pkg_check_modules(ROS IMPORTED_TARGET GLOBAL roscpp actionlib sensor_msgs geometry_msgs actionlib_msgs
                   std_msgs)
 find_program(VGRASP_GENCPP gen_cpp.py PATHS /usr/lib/gencpp NO_DEFAULT_PATH)
 find_program(VGRASP_GENACTION genaction.py PATHS /usr/lib/actionlib_msgs NO_DEFAULT_PATH)
@@ -88,15 +88,11 @@ add_library(vgrasp_hardware
   src/hardware_backend.cc
 )
 target_include_directories(vgrasp_hardware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vgrasp_hardware PUBLIC vgrasp_bench vgrasp_sim vgrasp_calibration
+# The world model (planning on the MJCF), never the simulator (DESIGN.md §2; the suite's
+# test_link_rooms checks it, and so does the check below at configure time).
+target_link_libraries(vgrasp_hardware PUBLIC vgrasp_bench vgrasp_world_model vgrasp_calibration
   PRIVATE kinova_msgs yaml-cpp nlohmann_json::nlohmann_json)
-
-# --- stand-ins for the robot side, speaking its real interfaces (tests, dry runs)
-add_executable(vgrasp_fake_camera tools/fake_camera.cc)
-target_link_libraries(vgrasp_fake_camera PRIVATE vgrasp_sim PkgConfig::ROS)
-add_executable(vgrasp_fake_kinova tools/fake_kinova.cc)
-target_link_libraries(vgrasp_fake_kinova PRIVATE vgrasp_sim kinova_msgs nlohmann_json::nlohmann_json)
 
 # ROS1's generated message headers use std::allocator<void>::rebind, removed in C++20: the
 # translation units that include ROS headers are C++17 (none of them needs C++20).
-set_target_properties(vgrasp_hardware vgrasp_fake_camera vgrasp_fake_kinova PROPERTIES CXX_STANDARD 17)
+set_target_properties(vgrasp_hardware PROPERTIES CXX_STANDARD 17)

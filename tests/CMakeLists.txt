@@ -15,7 +15,16 @@ function(vgrasp_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${env})
 endfunction()
 
-vgrasp_test(test_core core/test_background.cc core/test_frame_cloud.cc core/test_point_types.cc core/test_vcloud_map.cc core/test_candidates_filters.cc core/test_classifier.cc core/test_counting.cc core/test_hand_clearance.cc)
+# Core's suites link core alone: no MuJoCo, no world model, no simulator (DESIGN.md §2; the
+# link check below proves it on the build's own link lines).
+function(vgrasp_core_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main vgrasp_core vgrasp_core_pcl)
+  target_compile_definitions(${name} PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+vgrasp_core_test(test_core core/test_background.cc core/test_frame_cloud.cc core/test_point_types.cc core/test_vcloud_map.cc core/test_candidates_filters.cc core/test_classifier.cc core/test_counting.cc core/test_hand_clearance.cc)
 vgrasp_test(test_noise sim/test_depth_noise.cc)
 vgrasp_test(test_robot sim/test_robot_model.cc)
 vgrasp_test(test_world sim/test_world.cc)
@@ -34,12 +43,24 @@ vgrasp_test(test_arm sim/test_arm.cc)
 vgrasp_test(test_fast_paths sim/test_fast_paths.cc)
 vgrasp_test(test_execution sim/test_execution.cc)
 vgrasp_test(test_protocol bench/test_protocol.cc)
+vgrasp_test(test_run_config sim/test_run_config.cc)
 vgrasp_test(test_experiment sim/test_experiment.cc)
+target_link_libraries(test_experiment PRIVATE nlohmann_json::nlohmann_json)
 vgrasp_test(test_hold sim/test_hold.cc)
 vgrasp_test(test_calibration hardware/test_calibration.cc)
 target_link_libraries(test_calibration PRIVATE vgrasp_calibration)
 
 if(VGRASP_HAVE_ROS)
+  # Stand-ins for the robot side, speaking its real interfaces (realsense-ros topics, kinova-ros
+  # actions): the camera renders the simulation, the driver moves a model of the arm. Test side
+  # only: the hardware backend itself never links the simulator.
+  add_executable(vgrasp_fake_camera hardware/stand_ins/fake_camera.cc)
+  target_link_libraries(vgrasp_fake_camera PRIVATE vgrasp_sim PkgConfig::ROS)
+  add_executable(vgrasp_fake_kinova hardware/stand_ins/fake_kinova.cc)
+  target_link_libraries(vgrasp_fake_kinova PRIVATE vgrasp_world_model kinova_msgs
+                        nlohmann_json::nlohmann_json mujoco::mujoco)
+  # ROS1's generated headers need C++17 (hardware/CMakeLists.txt).
+  set_target_properties(vgrasp_fake_camera vgrasp_fake_kinova PROPERTIES CXX_STANDARD 17)
   # Against a live ROS master (tools/with_rosmaster.sh, started by tools/test.sh and .ci/run).
   vgrasp_test(test_hardware hardware/test_hardware.cc)
   target_link_libraries(test_hardware PRIVATE vgrasp_hardware nlohmann_json::nlohmann_json)
@@ -48,3 +69,13 @@ if(VGRASP_HAVE_ROS)
     VGRASP_FAKE_KINOVA="$<TARGET_FILE:vgrasp_fake_kinova>")
   add_dependencies(test_hardware vgrasp_fake_camera vgrasp_fake_kinova)
 endif()
+
+# The rooms' link rules on the build's own closures, link lines and symbols (link_rooms.cmake).
+if(VGRASP_HAVE_ROS)
+  set(_hw ON)
+else()
+  set(_hw OFF)
+endif()
+add_test(NAME LinkRooms.CoreAndHardwareDoNotLinkTheSimulator
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DHARDWARE=${_hw}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/link_rooms.cmake)

@@ -19,10 +19,10 @@
 
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/gripper.h"
-#include "vgrasp/sim/object_pool.h"
-#include "vgrasp/sim/scene_config.h"
 #include "vgrasp/sim/sim_round.h"
 #include "vgrasp/sim/world.h"
+#include "vgrasp/world_model/object_pool.h"
+#include "vgrasp/world_model/scene_config.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -36,8 +36,8 @@ struct Box {
 
 std::vector<Box> background_blocks(const std::string& background, uint64_t seed) {
   const std::string scenes = (fs::path(VGRASP_SOURCE_DIR) / "scenes").string();
-  const sim::SceneConfig cfg = sim::load_scene(sim::scene_file(scenes, background));
-  const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+  const world_model::SceneConfig cfg = world_model::load_scene(sim::scene_file(scenes, background));
+  const world_model::ObjectPool pool = world_model::load_pool(cfg.pool_file);
   sim::WorldOptions wo;
   wo.num_objects = 0;
   wo.settle = false;

@@ -24,8 +24,8 @@ int main(int argc, char** argv) {
   const std::string root = VGRASP_SOURCE_DIR;
   const std::string model = root + "/models/classifier/lenet_15ch.onnx";
   sim::EglContext egl;
-  const sim::SceneConfig cfg = sim::load_scene(root + "/scenes/steps.yaml");
-  const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+  const world_model::SceneConfig cfg = world_model::load_scene(root + "/scenes/steps.yaml");
+  const world_model::ObjectPool pool = world_model::load_pool(cfg.pool_file);
   sim::World world(cfg, pool, 200);
   sim::SimBackend be(world, egl);
   const auto obs = be.observe();

@@ -37,9 +37,9 @@ int profile_one(const std::string& root, const std::string& scene, int cams,
   const ClassifierScorer scorer(clf, dp.perception.gripper);
   const Detector det(detector_from_name(detector), dp, scorer);
   sim::EglContext egl;
-  sim::SceneConfig cfg = sim::load_scene(root + "/scenes/" + scene + ".yaml");
-  sim::use_cameras(cfg, cams);
-  const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+  world_model::SceneConfig cfg = world_model::load_scene(root + "/scenes/" + scene + ".yaml");
+  world_model::use_cameras(cfg, cams);
+  const world_model::ObjectPool pool = world_model::load_pool(cfg.pool_file);
   sim::World world(cfg, pool, seed);
   sim::SimBackend be(world, egl);
   const auto obs = be.observe();
@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
   const GraspClassifier clf(root + "/models/classifier/lenet_15ch.onnx", 15, 60, 2);
   DetectorParams dp;
   if (clearance) {
-    dp.perception.candidates.approach_sweep = dp.pregrasp;
+    dp.perception.candidates.approach_sweep = dp.motion.pregrasp;
     dp.perception.candidates.reject_background_closing = true;
   }
   const ClassifierScorer scorer(clf, dp.perception.gripper);
@@ -106,9 +106,9 @@ int main(int argc, char** argv) {
   std::vector<double> exec_wall, exec_sim;
   for (const std::string& name : scenes)
     for (int cams : cam_counts) {
-      sim::SceneConfig cfg = sim::load_scene(root + "/scenes/" + name + ".yaml");
-      sim::use_cameras(cfg, cams);
-      const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+      world_model::SceneConfig cfg = world_model::load_scene(root + "/scenes/" + name + ".yaml");
+      world_model::use_cameras(cfg, cams);
+      const world_model::ObjectPool pool = world_model::load_pool(cfg.pool_file);
       constexpr int kCols = 14;
       std::map<int, std::vector<double>> col[kCols];
       for (int i = 0; i < reps; ++i) {
@@ -129,8 +129,7 @@ int main(int argc, char** argv) {
         std::optional<SelectedGrasp> vbest;
         for (int k = 0; k < 3; ++k) {
           Rng rng(300 + i, 5);
-          const Detection d =
-              dets[k].detect(obs.frames, be.kinematics(), be.joints(), rng, ctx);
+          const Detection d = dets[k].detect(obs.frames, be.kinematics(), be.joints(), rng, ctx);
           const auto& s = d.stages;
           const auto& r = d.perception;
           const double v[kCols] = {s.seconds_total,

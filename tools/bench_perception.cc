@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "bench_util.h"
-#include "vgrasp/core/occupancy_map.h"
 #include "vgrasp/core/grasp_image.h"
+#include "vgrasp/core/occupancy_map.h"
 #include "vgrasp/core/perception.h"
 #include "vgrasp/core/point_types.h"
 #include "vgrasp/core/vcloud.h"
@@ -38,8 +38,8 @@ int main(int argc, char** argv) {
               "speed-up");
   std::vector<double> all_map, all_ray;
   for (const char* name : {"steps", "pillars", "tabletop"}) {
-    const sim::SceneConfig cfg = sim::load_scene(scenes + name + ".yaml");
-    const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+    const world_model::SceneConfig cfg = world_model::load_scene(scenes + name + ".yaml");
+    const world_model::ObjectPool pool = world_model::load_pool(cfg.pool_file);
     std::vector<double> t_type, t_map, t_ray, t_tree;
     FrameInsertStats st;
     for (int i = 0; i < reps; ++i) {
@@ -80,9 +80,9 @@ int main(int argc, char** argv) {
               "filters", "total", "cands", "survive", "share");
   for (const char* name : {"steps", "pillars", "tabletop"})
     for (int cams : {1, 2}) {
-      sim::SceneConfig cfg = sim::load_scene(scenes + name + ".yaml");
-      sim::use_cameras(cfg, cams);
-      const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+      world_model::SceneConfig cfg = world_model::load_scene(scenes + name + ".yaml");
+      world_model::use_cameras(cfg, cams);
+      const world_model::ObjectPool pool = world_model::load_pool(cfg.pool_file);
       std::vector<double> tm, tc, tf, tt, nc, ns;
       for (int i = 0; i < reps; ++i) {
         sim::World world(cfg, pool, static_cast<uint64_t>(300 + i));
@@ -107,8 +107,8 @@ int main(int argc, char** argv) {
   // Grasp images (issue 4): images per second on one thread for the batch sizes the paper's
   // method (~130) and the reference (~400) feed the classifier.
   {
-    sim::SceneConfig cfg = sim::load_scene(scenes + "steps.yaml");
-    const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+    world_model::SceneConfig cfg = world_model::load_scene(scenes + "steps.yaml");
+    const world_model::ObjectPool pool = world_model::load_pool(cfg.pool_file);
     sim::World world(cfg, pool, 400);
     sim::SimBackend be(world, egl);
     const auto obs = be.observe();
@@ -117,8 +117,8 @@ int main(int argc, char** argv) {
     PerceptionResult res = perceive(obs.frames, pp, rng);
     std::vector<Eigen::Vector3f> normals;
     Rng rng2(400, 8);
-    generate_candidates(res.mapped_cloud, *res.map, {obs.frames[0].T_world_cam.translation()}, pp.gripper,
-                        pp.candidates, rng2, nullptr, &normals);
+    generate_candidates(res.mapped_cloud, *res.map, {obs.frames[0].T_world_cam.translation()},
+                        pp.gripper, pp.candidates, rng2, nullptr, &normals);
     const GraspImageMaker maker(res.mapped_cloud, normals, *res.map, pp.gripper);
     std::printf("\ngrasp images (15 x 60 x 60), one thread:\n");
     for (size_t batch : {size_t(130), size_t(400)}) {
@@ -129,7 +129,8 @@ int main(int argc, char** argv) {
         for (size_t i = 0; i < n; ++i) maker.make(res.candidates[i]);
         t.push_back(ms_since(a));
       }
-      std::printf("  batch %3zu: %7.1f ms  (%.0f images/s)\n", n, median(t), 1000.0 * n / median(t));
+      std::printf("  batch %3zu: %7.1f ms  (%.0f images/s)\n", n, median(t),
+                  1000.0 * n / median(t));
     }
   }
   return 0;

@@ -17,6 +17,7 @@
 
 using namespace vgrasp;
 using namespace vgrasp::sim;
+using namespace vgrasp::world_model;
 
 using namespace vgrasp::benchutil;
 

@@ -22,6 +22,24 @@ using nlohmann::json;
 
 namespace vgrasp::bench {
 
+const char* outcome_name(Outcome o) {
+  switch (o) {
+    case Outcome::Success:
+      return "success";
+    case Outcome::PlanningFailure:
+      return "planning failure";
+    case Outcome::CollidedOnApproach:
+      return "collided on approach";
+    case Outcome::TouchedBeforeClosing:
+      return "touched before closing";
+    case Outcome::ClosedOnNothing:
+      return "closed on nothing";
+    case Outcome::DroppedWhileCarrying:
+      return "dropped while carrying";
+  }
+  return "?";
+}
+
 Protocol protocol_from_name(const std::string& n) {
   if (n == "paper") return Protocol::Paper;
   if (n == "thesis") return Protocol::Thesis;
@@ -187,22 +205,22 @@ RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
           return log;
         }
         tim["seconds_execution_wall"] = std::chrono::duration<double>(clk::now() - te).count();
-        rec["outcome"] = a.outcome;
+        rec["outcome"] = outcome_name(a.outcome);
         rec["detail"] = a.detail;
         rec["robot_seconds"] = a.execution_seconds;
         if (a.label_physics >= 0) rec["label_physics"] = a.label_physics;
         if (a.label_geometric >= 0) rec["label_geometric"] = a.label_geometric;
         if (!a.label_physics_outcome.empty())
           rec["label_physics_outcome"] = a.label_physics_outcome;
-        if (a.planning_failure) {
+        if (a.planning_failure()) {
           rec["event"] = "planning failure";
           trial_over = detection + 1 >= p.max_planning_failures;
           if (trial_over) ++empty_in_row;
         } else {
           rec["event"] = "attempt";
-          rec["success"] = a.success;
+          rec["success"] = a.success();
           empty_in_row = 0;
-          failed_in_row = a.success ? 0 : failed_in_row + 1;
+          failed_in_row = a.success() ? 0 : failed_in_row + 1;
         }
       }
       rec["objects_in_field"] = r.objects_in_field();

@@ -5,21 +5,13 @@
 #include <string>
 
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/param_fields.h"
 
 namespace vgrasp {
 
 void CostWeights::validate() const {
-  const std::pair<const char*, double> w[] = {{"visibility", visibility},
-                                              {"classifier", classifier},
-                                              {"manipulability", manipulability},
-                                              {"arm_config", arm_config}};
-  double sum = 0;
-  for (const auto& [name, v] : w) {
-    if (!std::isfinite(v) || v < 0)
-      throw Error(std::string("cost weight ") + name + ": expected a finite value >= 0, got " +
-                  std::to_string(v));
-    sum += v;
-  }
+  check_fields(*this, "cost");
+  const double sum = visibility + classifier + manipulability + arm_config;
   if (std::abs(sum - 1.0) > 1e-3)
     throw Error(
         "cost weights (visibility, classifier, manipulability, arm_config): expected them "

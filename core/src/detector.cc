@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/param_fields.h"
 
 namespace vgrasp {
 
@@ -35,11 +36,10 @@ const char* detector_name(DetectorKind k) {
 }
 
 void DetectorParams::validate() const {
+  check_fields(*this, "detector");
   perception.validate();
   weights.validate();
-  if (!(pregrasp >= 0 && pregrasp < 0.5)) throw Error("detector: pregrasp must be in [0, 0.5) m");
-  if (!(joint_limit_margin >= 0 && joint_limit_margin < 1))
-    throw Error("detector: joint_limit_margin must be in [0, 1) rad");
+  motion.validate();
 }
 
 Detector::Detector(DetectorKind kind, const DetectorParams& p, const GraspScorer& scorer)
@@ -80,7 +80,6 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
   if (res.survivors.empty()) return finish("visibility filters");
 
   const GripperGeometry& g = p_.perception.gripper;
-  const JointVector lo = kin.lower(), hi = kin.upper();
   // Step VII's feasibility: fingertips above the table, IK of grasp and pre-grasp away from the
   // joint limits.
   auto feasible = [&](const GraspCandidate& c) -> std::optional<GraspIk> {
@@ -89,17 +88,11 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
           c.T_world_hand * Eigen::Vector3d(g.depth, side * g.max_aperture, 0);
       if (tip.z() < p_.min_tip_height) return std::nullopt;
     }
-    auto ik = solve_grasp_ik(kin, c.T_world_hand, current);
-    if (!ik) return std::nullopt;
-    for (int j = 0; j < 6; ++j)
-      if (ik->q[j] < lo[j] + p_.joint_limit_margin || ik->q[j] > hi[j] - p_.joint_limit_margin)
-        return std::nullopt;
     // The executor comes in along the approach from the pre-grasp pose and lifts straight up
-    // after closing: both lines must be followable without changing IK branch.
-    const Eigen::Vector3d approach = ik->T_world_hand.linear().col(0);
-    if (!line_ik(kin, ik->T_world_hand, -p_.pregrasp * approach, ik->q)) return std::nullopt;
-    if (!line_ik(kin, ik->T_world_hand, Eigen::Vector3d(0, 0, p_.lift), ik->q)) return std::nullopt;
-    return ik;
+    // after closing (grasp_motion.h): the detector asks what the planner will ask.
+    GraspReach r = reach_grasp(kin, c.T_world_hand, current, p_.motion, p_.joint_limit_margin);
+    if (!r.grasp) return std::nullopt;
+    return std::optional<GraspIk>(r.grasp->ik);
   };
   // feasible() of every candidate, in order; on the pipeline's threads when the kinematics allow
   // (each candidate's answer depends on it alone, so the split does not change it).

@@ -12,38 +12,37 @@
 #include "vgrasp/hardware/kinova_client.h"
 #include "vgrasp/hardware/ros_camera.h"
 #include "vgrasp/hardware/ros_node.h"
-#include "vgrasp/sim/arm_kinematics.h"
-#include "vgrasp/sim/object_pool.h"
-#include "vgrasp/sim/scene_config.h"
-#include "vgrasp/sim/world.h"
+#include "vgrasp/world_model/arm_kinematics.h"
+#include "vgrasp/world_model/object_pool.h"
+#include "vgrasp/world_model/scene_config.h"
+#include "vgrasp/world_model/scene_model.h"
 
 namespace vgrasp::hardware {
 
 using bench::BackendFault;
 
 struct HardwareBackend::Impl {
-  sim::SceneConfig scene;
-  sim::ObjectPool pool;
-  std::unique_ptr<sim::World> world;  // the set-up without objects: planning and collisions
+  world_model::SceneConfig scene;
+  world_model::ObjectPool pool;
+  std::unique_ptr<world_model::SceneModel> world;  // the set-up without objects: planning
   GripperGeometry gripper;
-  std::unique_ptr<sim::ArmKinematics> kin;
+  std::unique_ptr<world_model::ArmKinematics> kin;
   Eigen::Isometry3d T_hand_ee = Eigen::Isometry3d::Identity();
   std::vector<std::unique_ptr<RosDepthCamera>> cameras;
   std::unique_ptr<KinovaClient> arm;
 };
 
 HardwareBackend::HardwareBackend(const HardwareConfig& cfg, Operator& op,
-                                 const sim::ExecutionParams& p)
-    : impl_(std::make_unique<Impl>()), cfg_(cfg), op_(op), exec_(p) {
+                                 const world_model::GraspPlanParams& p)
+    : impl_(std::make_unique<Impl>()), cfg_(cfg), op_(op), plan_params_(p) {
   Impl& I = *impl_;
-  I.scene = sim::load_scene(cfg.scene);
-  I.pool = sim::load_pool(I.scene.pool_file);
-  sim::WorldOptions wo;
+  I.scene = world_model::load_scene(cfg.scene);
+  I.pool = world_model::load_pool(I.scene.pool_file);
+  world_model::SceneModelOptions wo;
   wo.num_objects = 0;
-  wo.settle = false;
-  I.world = std::make_unique<sim::World>(I.scene, I.pool, cfg.background_seed, wo);
-  I.kin = std::make_unique<sim::ArmKinematics>(*I.world, I.gripper);
-  I.T_hand_ee = sim::end_effector_in_hand(*I.world, I.gripper);
+  I.world = std::make_unique<world_model::SceneModel>(I.scene, I.pool, cfg.background_seed, wo);
+  I.kin = std::make_unique<world_model::ArmKinematics>(*I.world, I.gripper);
+  I.T_hand_ee = world_model::end_effector_in_hand(*I.world, I.gripper);
   for (const auto& c : cfg.cameras) read_calibration(c.calibration);  // bad files fail first
   ensure_ros_node("vgrasp", cfg.server_timeout);
   for (const auto& c : cfg.cameras) I.cameras.push_back(std::make_unique<RosDepthCamera>(c));
@@ -105,12 +104,12 @@ bench::AttemptResult HardwareBackend::execute_plan(const SelectedGrasp& grasp) {
   const auto t0 = std::chrono::steady_clock::now();
   bench::AttemptResult r;
   const JointVector q_now = joints();
-  sim::set_arm_joints(*I.world, q_now);
-  const sim::GraspPlan plan = sim::plan_grasp(*I.world, *I.kin, grasp.candidate.T_world_hand, q_now,
-                                              0, 7919ull * static_cast<uint64_t>(attempts_), exec_);
+  world_model::set_arm_joints(*I.world, q_now);
+  const world_model::GraspPlan plan =
+      world_model::plan_grasp(*I.world, *I.kin, grasp.candidate.T_world_hand, q_now, 0,
+                              7919ull * static_cast<uint64_t>(attempts_), plan_params_);
   auto planning_failure = [&](const std::string& why) {
-    r.outcome = "planning failure";
-    r.planning_failure = true;
+    r.outcome = bench::Outcome::PlanningFailure;
     r.detail = why;
     return r;
   };
@@ -166,12 +165,12 @@ bench::AttemptResult HardwareBackend::execute_plan(const SelectedGrasp& grasp) {
   };
   const Eigen::Vector3d approach = plan.T_grasp.linear().col(0);
   Eigen::Isometry3d T_pre = plan.T_grasp;
-  T_pre.translation() -= exec_.pregrasp * approach;
+  T_pre.translation() -= plan_params_.motion.pregrasp * approach;
 
   I.arm->move_fingers(cfg_.finger_preshape);
   std::vector<JointVector> to_pre = plan.to_pre.waypoints;
   follow(to_pre);
-  line(T_pre, exec_.pregrasp * approach);
+  line(T_pre, plan_params_.motion.pregrasp * approach);
   const double closed = I.arm->move_fingers(cfg_.finger_closed);
   const bool empty = closed > cfg_.empty_share * cfg_.finger_closed;
   std::ostringstream detail;
@@ -179,20 +178,20 @@ bench::AttemptResult HardwareBackend::execute_plan(const SelectedGrasp& grasp) {
   if (empty) {
     // Nothing between the fingers: open, back out along the approach, home.
     I.arm->move_fingers(cfg_.finger_open);
-    line(plan.T_grasp, -exec_.pregrasp * approach);
+    line(plan.T_grasp, -plan_params_.motion.pregrasp * approach);
     std::vector<JointVector> back(to_pre.rbegin(), to_pre.rend());
     follow(back);
-    r.outcome = "closed on nothing";
+    r.outcome = bench::Outcome::ClosedOnNothing;
   } else {
-    line(plan.T_grasp, Eigen::Vector3d(0, 0, exec_.lift));
+    line(plan.T_grasp, Eigen::Vector3d(0, 0, plan_params_.motion.lift));
     follow(plan.to_box.waypoints);
     I.arm->move_fingers(cfg_.finger_open);
     follow(plan.to_park.waypoints);
-    r.success = op_.ask("Did the grasped object land in the box?");
-    r.outcome = r.success ? "success" : "dropped while carrying";
-    detail << (r.success ? "; operator: in the box" : "; operator: not in the box");
+    const bool in_box = op_.ask("Did the grasped object land in the box?");
+    r.outcome = in_box ? bench::Outcome::Success : bench::Outcome::DroppedWhileCarrying;
+    detail << (in_box ? "; operator: in the box" : "; operator: not in the box");
   }
-  if (r.success) ++successes_;
+  if (r.success()) ++successes_;
   r.detail = detail.str();
   r.execution_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -250,7 +249,7 @@ HardwareBackend& HardwareRoundSource::backend() {
 
 std::unique_ptr<bench::Round> HardwareRoundSource::make(const bench::StageSpec& stage,
                                                         uint64_t seed) {
-  const sim::SceneConfig scene = sim::load_scene(cfg_.scene);
+  const world_model::SceneConfig scene = world_model::load_scene(cfg_.scene);
   if (stage.background != scene.name)
     throw input_error(
         cfg_.file, "scene",
@@ -264,18 +263,17 @@ std::unique_ptr<bench::Round> HardwareRoundSource::make(const bench::StageSpec& 
     b.use_cameras(stage.cameras);
   }
   // The seed's objects, as the simulation draws them.
-  const sim::ObjectPool pool = sim::load_pool(scene.pool_file);
-  sim::WorldOptions wo;
-  wo.settle = false;
-  const sim::World draw(scene, pool, seed, wo);
+  const world_model::ObjectPool pool = world_model::load_pool(scene.pool_file);
+  const std::vector<int> draw = world_model::draw_objects(scene, pool, seed, {});
   std::string names;
-  for (const auto& o : draw.objects()) names += (names.empty() ? "" : ", ") + o.name;
+  for (int i : draw)
+    names += (names.empty() ? "" : ", ") + pool.objects[static_cast<size_t>(i)].name;
   op_.wait("Round with seed " + std::to_string(seed) + " (" + stage.id() + "): place " +
-           std::to_string(draw.objects().size()) + " objects in the field: " + names);
+           std::to_string(draw.size()) + " objects in the field: " + names);
   CompletenessGrid grid;
   grid.volume = {{-scene.field.x() / 2, -scene.field.y() / 2, 0.0},
                  {scene.field.x() / 2, scene.field.y() / 2, completeness_height_}};
-  return std::make_unique<HardwareRound>(b, *empty_, grid, static_cast<int>(draw.objects().size()));
+  return std::make_unique<HardwareRound>(b, *empty_, grid, static_cast<int>(draw.size()));
 }
 
 }  // namespace vgrasp::hardware

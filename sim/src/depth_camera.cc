@@ -11,6 +11,8 @@
 
 namespace vgrasp::sim {
 
+using namespace world_model;
+
 Intrinsics camera_intrinsics(double fovy, int width, int height) {
   // MuJoCo's frustum is symmetric with square pixels; pixel u's centre lies at u + 0.5 in the
   // continuous image, so with centres at integer coordinates cx = W/2 - 0.5.

@@ -8,6 +8,8 @@
 
 namespace vgrasp::sim {
 
+using namespace world_model;
+
 void apply_depth_noise(Frame& f, const NoiseParams& p, uint64_t seed, uint64_t stream) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const int W = f.K.width, H = f.K.height;

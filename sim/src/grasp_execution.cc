@@ -6,35 +6,13 @@
 
 #include "finger_contacts.h"
 #include "vgrasp/core/error.h"
-#include "vgrasp/sim/arm_kinematics.h"
+#include "vgrasp/core/param_fields.h"
 #include "vgrasp/sim/physics_label.h"
+#include "vgrasp/world_model/arm_kinematics.h"
 
 namespace vgrasp::sim {
 
-const char* outcome_name(ExecutionOutcome o) {
-  switch (o) {
-    case ExecutionOutcome::Success:
-      return "success";
-    case ExecutionOutcome::PlanningFailure:
-      return "planning failure";
-    case ExecutionOutcome::CollidedOnApproach:
-      return "collided on approach";
-    case ExecutionOutcome::TouchedBeforeClosing:
-      return "touched before closing";
-    case ExecutionOutcome::ClosedOnNothing:
-      return "closed on nothing";
-    case ExecutionOutcome::DroppedWhileCarrying:
-      return "dropped while carrying";
-  }
-  return "?";
-}
-
-bool object_in_box(const World& world, const PlacedObject& o) {
-  const DropBox& b = world.config().box;
-  const Eigen::Vector3d p = world.object_pose(o).translation() - b.center;
-  return std::abs(p.x()) < 0.5 * b.inner.x() && std::abs(p.y()) < 0.5 * b.inner.y() &&
-         p.z() > -0.01 && p.z() < b.inner.z();
-}
+using namespace world_model;
 
 namespace {
 
@@ -118,70 +96,11 @@ Eigen::Isometry3d body_pose(const World& w, int body) {
   return T;
 }
 
-// IK of the release pose: over the box, approach straight down, the yaw (of four) nearest `from`.
-std::optional<JointVector> drop_ik(const Kinematics& kin, const World& world,
-                                   const ExecutionParams& p, const JointVector& from) {
-  std::optional<JointVector> q_drop;
-  for (const Eigen::Isometry3d& T : release_poses(world, p.drop_height)) {
-    const auto q = kin.inverse(T, from);
-    if (q && (!q_drop || joint_distance(*q, from) < joint_distance(*q_drop, from))) q_drop = q;
-  }
-  return q_drop;
-}
-
 }  // namespace
 
-bool drop_pose_reachable(const World& world, const GripperGeometry& g, const ExecutionParams& p) {
-  const ArmKinematics kin(world, g);
-  return drop_ik(kin, world, p, arm_joints(world)).has_value();
-}
-
-GraspPlan plan_grasp(const World& world, const Kinematics& kin,
-                     const Eigen::Isometry3d& T_world_hand, const JointVector& q_start, int target,
-                     uint64_t seed, const ExecutionParams& p) {
-  GraspPlan plan;
-  plan.q_start = q_start;
-  auto fail = [&](const std::string& why) {
-    plan.failure = why;
-    return plan;
-  };
-  const auto grasp = solve_grasp_ik(kin, T_world_hand, q_start);
-  if (!grasp) return fail("no IK for the grasp pose");
-  plan.T_grasp = grasp->T_world_hand;
-  plan.q_grasp = grasp->q;
-  const Eigen::Vector3d approach = plan.T_grasp.linear().col(0);
-  // The approach line is solved backwards from the grasp (as the detector checks it), then run
-  // forwards: pre-grasp -> grasp.
-  const auto back = line_ik(kin, plan.T_grasp, -p.pregrasp * approach, grasp->q);
-  if (!back) return fail("no IK along the approach");
-  plan.approach.assign(back->rbegin(), back->rend());
-  plan.approach.push_back(grasp->q);
-  const auto lift = line_ik(kin, plan.T_grasp, Eigen::Vector3d(0, 0, p.lift), grasp->q);
-  if (!lift) return fail("no IK along the lift");
-  plan.lift.push_back(grasp->q);
-  plan.lift.insert(plan.lift.end(), lift->begin(), lift->end());
-  const std::optional<JointVector> q_drop = drop_ik(kin, world, p, plan.lift.back());
-  if (!q_drop) return fail("no IK over the box");
-  plan.q_drop = *q_drop;
-  const JointVector lo = kin.lower(), hi = kin.upper();
-  const ArmCollisionChecker checker(world);
-  const auto to_pre =
-      plan_joint_path(checker, q_start, plan.approach.front(), lo, hi, seed, p.planner);
-  if (!to_pre) return fail("no collision-free path to the pre-grasp pose");
-  plan.to_pre = *to_pre;
-  // The carry path is checked against the scene as it is now, with the target (which will be in
-  // the hand) ignored.
-  const auto to_box = [&]() -> std::optional<JointPath> {
-    if (!checker.segment_in_collision(plan.lift.back(), *q_drop, target))
-      return JointPath{{plan.lift.back(), *q_drop}, false};
-    return plan_joint_path(checker, plan.lift.back(), *q_drop, lo, hi, seed + 1, p.planner);
-  }();
-  if (!to_box) return fail("no collision-free path to the box");
-  plan.to_box = *to_box;
-  const auto to_park = plan_joint_path(checker, *q_drop, q_start, lo, hi, seed + 2, p.planner);
-  if (!to_park) return fail("no collision-free path back to the park pose");
-  plan.to_park = *to_park;
-  return plan;
+void ExecutionParams::validate() const {
+  check_fields(*this, "execution");
+  motion.validate();
 }
 
 ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_hand,
@@ -193,7 +112,7 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
   // --- Plan everything before the arm moves.
   const GraspPlan plan = plan_grasp(world, kin, T_world_hand, q_park, r.target, seed, p);
   if (!plan.failure.empty()) {
-    r.outcome = ExecutionOutcome::PlanningFailure;
+    r.outcome = bench::Outcome::PlanningFailure;
     r.detail = plan.failure;
     return r;
   }
@@ -240,8 +159,8 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
   arm.follow(to_pre->waypoints, p.joint_speed, 0.2, watch_collisions);
   const std::vector<JointVector>& in = plan.approach;
   // Cartesian moves in 8 segments of known length: timed by the approach speed.
-  const double approach_seg = -(p.pregrasp / 8) / p.approach_speed;
-  const double lift_seg = -(p.lift / 8) / p.approach_speed;
+  const double approach_seg = -(p.motion.pregrasp / 8) / p.approach_speed;
+  const double lift_seg = -(p.motion.lift / 8) / p.approach_speed;
   arm.follow(in, approach_seg, 0.2, watch_collisions);
   const bool pushed =
       target && (world.object_pose(*target).translation() - target_start).norm() > p.push_tolerance;
@@ -256,7 +175,7 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
   if (held) {
     arm.follow(plan.lift, lift_seg, 0.1, none);
     const double rise = world.object_pose(*held).translation().z() - held_z0;
-    lifted = rise > 0.5 * p.lift && detail::touched_by_both_fingers(world, r.held);
+    lifted = rise > 0.5 * p.motion.lift && detail::touched_by_both_fingers(world, r.held);
     arm.follow(to_box->waypoints, p.joint_speed, 0.3, none);
     carried = detail::touched_by_both_fingers(world, r.held);
     const Eigen::Isometry3d T_hand_obj1 =
@@ -299,16 +218,16 @@ ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_han
   r.sim_time = arm.time();
 
   if (held && object_in_box(world, *held)) {
-    r.outcome = ExecutionOutcome::Success;
+    r.outcome = bench::Outcome::Success;
   } else if (collided) {
-    r.outcome = ExecutionOutcome::CollidedOnApproach;
+    r.outcome = bench::Outcome::CollidedOnApproach;
     r.detail = "pressed into " + collided_with;
   } else if (pushed) {
-    r.outcome = ExecutionOutcome::TouchedBeforeClosing;
+    r.outcome = bench::Outcome::TouchedBeforeClosing;
   } else if (!held) {
-    r.outcome = ExecutionOutcome::ClosedOnNothing;
+    r.outcome = bench::Outcome::ClosedOnNothing;
   } else {
-    r.outcome = ExecutionOutcome::DroppedWhileCarrying;
+    r.outcome = bench::Outcome::DroppedWhileCarrying;
     r.detail = !lifted    ? "not lifted with the hand"
                : !carried ? "fell out while carried"
                           : "released but missed the box";

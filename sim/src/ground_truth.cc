@@ -6,6 +6,8 @@
 
 namespace vgrasp::sim {
 
+using namespace world_model;
+
 namespace {
 
 using V3 = Eigen::Vector3d;
@@ -151,7 +153,7 @@ bool geometric_label(const GraspCandidate& c, const SurfaceSamples& truth, const
   if (h.collides || h.closing == 0) return false;
   // Back along the approach the hand is at x0 = -t in its final frame.
   for (int k = 1; k <= p.sweep_poses; ++k) {
-    const double t = p.pregrasp * k / p.sweep_poses;
+    const double t = p.motion.pregrasp * k / p.sweep_poses;
     if (check_hand(in_hand, g, p.palm_thickness, -t).collides) return false;
   }
   const float cos_cone = static_cast<float>(std::cos(p.friction_cone));

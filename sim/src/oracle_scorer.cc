@@ -9,6 +9,8 @@
 
 namespace vgrasp::sim {
 
+using namespace world_model;
+
 namespace {
 
 using clk = std::chrono::steady_clock;

@@ -6,8 +6,11 @@
 
 #include "finger_contacts.h"
 #include "vgrasp/core/error.h"
+#include "vgrasp/world_model/grasp_plan.h"
 
 namespace vgrasp::sim {
+
+using namespace world_model;
 
 int grasp_target(const World& world, const Eigen::Isometry3d& T_world_hand,
                  const GripperGeometry& g) {
@@ -23,21 +26,6 @@ int grasp_target(const World& world, const Eigen::Isometry3d& T_world_hand,
     }
   }
   return target;
-}
-
-std::array<Eigen::Isometry3d, 4> release_poses(const World& world, double drop_height) {
-  const DropBox& box = world.config().box;
-  std::array<Eigen::Isometry3d, 4> out;
-  for (int yaw = 0; yaw < 4; ++yaw) {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    const double a = yaw * M_PI / 2;
-    T.linear().col(0) = Eigen::Vector3d(0, 0, -1);
-    T.linear().col(1) = Eigen::Vector3d(std::cos(a), std::sin(a), 0);
-    T.linear().col(2) = T.linear().col(0).cross(T.linear().col(1));
-    T.translation() = box.center + Eigen::Vector3d(0, 0, box.inner.z() + drop_height);
-    out[static_cast<size_t>(yaw)] = T;
-  }
-  return out;
 }
 
 void set_free_hand_pose(World& world, const Eigen::Isometry3d& T) {
@@ -99,7 +87,7 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
   const Eigen::Isometry3d T_grasp = hand_base_pose(c.T_world_hand, g);
   const Eigen::Vector3d approach = c.T_world_hand.linear().col(0);
   Eigen::Isometry3d T_pre = T_grasp;
-  T_pre.translation() -= p.pregrasp * approach;
+  T_pre.translation() -= p.motion.pregrasp * approach;
   auto set_target = [&](const Eigen::Isometry3d& T) {
     const Eigen::Quaterniond q(T.linear());
     for (int k = 0; k < 3; ++k) d->mocap_pos[3 * mocap + k] = T.translation()[k];
@@ -142,7 +130,7 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
         const char* mine = mj_id2name(m, mjOBJ_GEOM, a ? con.geom1 : con.geom2);
         out.detail = std::string(mine ? mine : "hand") + " pressed into " +
                      (name ? name : "geom " + std::to_string(other)) + " at " +
-                     std::to_string((1 - s) * p.pregrasp) + " m before the grasp pose";
+                     std::to_string((1 - s) * p.motion.pregrasp) + " m before the grasp pose";
         return out;
       }
     }
@@ -196,7 +184,7 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
     return out;
   }
   Eigen::Isometry3d T_top = T_grasp;
-  T_top.translation().z() += p.lift;
+  T_top.translation().z() += p.motion.lift;
   run(p.lift_time, [&](double s) {
     Eigen::Isometry3d T = T_grasp;
     T.translation() = (1 - s) * T_grasp.translation() + s * T_top.translation();

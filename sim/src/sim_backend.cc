@@ -1,12 +1,16 @@
 #include "vgrasp/sim/sim_backend.h"
 
+#include "vgrasp/sim/depth_noise.h"
+
 #include <mujoco/mujoco.h>
 
-#include "vgrasp/sim/arm_kinematics.h"
 #include "vgrasp/sim/ground_truth.h"
 #include "vgrasp/sim/physics_label.h"
+#include "vgrasp/world_model/arm_kinematics.h"
 
 namespace vgrasp::sim {
+
+using namespace world_model;
 
 SimBackend::SimBackend(World& world, const EglContext& egl)
     : world_(&world), renderer_(world, egl), noise_(world.config().noise) {}
@@ -61,9 +65,7 @@ bench::AttemptResult SimBackend::execute(const SelectedGrasp& grasp) {
   last_ = execute_grasp(*world_, grasp.candidate.T_world_hand, gripper_,
                         world_->seed() * 1000 + attempts_++, exec_);
   bench::AttemptResult r;
-  r.outcome = outcome_name(last_.outcome);
-  r.success = last_.outcome == ExecutionOutcome::Success;
-  r.planning_failure = last_.outcome == ExecutionOutcome::PlanningFailure;
+  r.outcome = last_.outcome;
   r.detail = last_.detail;
   r.execution_seconds = last_.sim_time;
   r.label_physics = label_phys;

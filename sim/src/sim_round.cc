@@ -12,6 +12,8 @@
 
 namespace vgrasp::sim {
 
+using namespace world_model;
+
 std::string scene_file(const std::string& dir, const std::string& background) {
   const auto p = std::filesystem::path(dir) / (background + ".yaml");
   if (!std::filesystem::exists(p))

@@ -16,6 +16,8 @@
 
 namespace vgrasp::sim {
 
+using namespace world_model;
+
 namespace {
 
 struct Examples {
@@ -201,7 +203,7 @@ void generate_rounds(const TrainingDataParams& p, int r0, int r1, Examples& ex, 
                  : int16_t{-1});
       ex.on_background.push_back(static_cast<int8_t>(bg->near(c.sample.cast<float>())));
       const HandClearance hc = hand_clearance(grid, c, pp.gripper, pp.candidates.palm_thickness,
-                                              p.physics_params.pregrasp, bg.get());
+                                              p.physics_params.motion.pregrasp, bg.get());
       ex.approach_blocked.push_back(static_cast<int8_t>(hc.approach_blocked));
       ex.closing_gap.push_back(static_cast<float>(hc.closing_gap));
       ex.closing_on_background.push_back(static_cast<int16_t>(hc.closing_on_background));

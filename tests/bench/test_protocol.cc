@@ -58,10 +58,10 @@ class ScriptedRound final : public Round, public Backend {
   AttemptResult execute(const SelectedGrasp& g) override {
     AttemptResult r;
     const char c = static_cast<char>(g.value);  // the detector put the scripted letter here
-    r.success = c == 'S';
-    r.planning_failure = c == 'P';
-    r.outcome = c == 'S' ? "success" : c == 'P' ? "planning failure" : "closed on nothing";
-    if (r.success) --in_field_;
+    r.outcome = c == 'S'   ? Outcome::Success
+                : c == 'P' ? Outcome::PlanningFailure
+                           : Outcome::ClosedOnNothing;
+    if (r.success()) --in_field_;
     return r;
   }
 

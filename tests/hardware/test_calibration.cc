@@ -11,9 +11,9 @@
 #include "vgrasp/hardware/calibration.h"
 #include "vgrasp/sim/depth_camera.h"
 #include "vgrasp/sim/egl_context.h"
-#include "vgrasp/sim/object_pool.h"
-#include "vgrasp/sim/scene_config.h"
 #include "vgrasp/sim/world.h"
+#include "vgrasp/world_model/object_pool.h"
+#include "vgrasp/world_model/scene_config.h"
 
 namespace fs = std::filesystem;
 using namespace vgrasp;
@@ -23,7 +23,7 @@ namespace {
 struct BoardScene {
   hardware::BoardSpec board;
   Eigen::Isometry3d T_world_board = Eigen::Isometry3d::Identity();
-  sim::SceneConfig cfg;
+  world_model::SceneConfig cfg;
   std::unique_ptr<sim::World> world;
   fs::path dir;
 
@@ -37,8 +37,8 @@ struct BoardScene {
     fs::create_directories(dir);
     const std::string png = (dir / "board.png").string();
     hardware::write_image(png, hardware::board_image(board, 2000));
-    cfg = sim::load_scene(std::string(VGRASP_SOURCE_DIR) + "/scenes/tabletop.yaml");
-    const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+    cfg = world_model::load_scene(std::string(VGRASP_SOURCE_DIR) + "/scenes/tabletop.yaml");
+    const world_model::ObjectPool pool = world_model::load_pool(cfg.pool_file);
     // The plane's texture spans the plane once: image top at the plane's +y edge, image left at
     // its -x edge, so the board frame (origin at the image's lower-left corner, x right, y up)
     // sits at the plane's (-w/2, -h/2) corner with the plane's axes.

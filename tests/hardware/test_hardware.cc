@@ -22,10 +22,10 @@
 #include "vgrasp/bench/experiment.h"
 #include "vgrasp/core/random.h"
 #include "vgrasp/hardware/hardware_backend.h"
-#include "vgrasp/sim/arm_kinematics.h"
-#include "vgrasp/sim/object_pool.h"
-#include "vgrasp/sim/scene_config.h"
 #include "vgrasp/sim/world.h"
+#include "vgrasp/world_model/arm_kinematics.h"
+#include "vgrasp/world_model/object_pool.h"
+#include "vgrasp/world_model/scene_config.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -131,13 +131,13 @@ struct Rig {
 
 // MuJoCo's forward kinematics of the end_effector site in the mico2_base frame, for q (rad).
 Eigen::Isometry3d site_in_base(const JointVector& q) {
-  const sim::SceneConfig cfg = sim::load_scene(kScene);
-  const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+  const world_model::SceneConfig cfg = world_model::load_scene(kScene);
+  const world_model::ObjectPool pool = world_model::load_pool(cfg.pool_file);
   sim::WorldOptions wo;
   wo.num_objects = 0;
   wo.settle = false;
   sim::World w(cfg, pool, 0, wo);
-  sim::set_arm_joints(w, q);
+  world_model::set_arm_joints(w, q);
   const mjModel* m = w.model();
   const mjData* d = w.data();
   auto pose = [](const double* p, const double* R) {
@@ -209,8 +209,9 @@ TEST(HardwareBackend, ObservesDetectsAndSendsGoalsInOrderFrameAndUnits) {
   ASSERT_TRUE(best) << "the vcloud detector found no grasp in three observations";
 
   const bench::AttemptResult a = be.execute(*best);
-  ASSERT_FALSE(a.planning_failure) << a.detail;
-  EXPECT_EQ(a.outcome, "success") << a.detail;  // held at 3100 turns, the operator said yes
+  ASSERT_FALSE(a.planning_failure()) << a.detail;
+  EXPECT_EQ(a.outcome, bench::Outcome::Success)
+      << a.detail;  // held at 3100 turns, the operator said yes
   ASSERT_FALSE(op.log().empty());
   EXPECT_NE(op.log().front().find("first motion"), std::string::npos);
 
@@ -253,7 +254,7 @@ TEST(HardwareBackend, ObservesDetectsAndSendsGoalsInOrderFrameAndUnits) {
   size_t last_joint = 0;
   for (size_t i = 0; i < close; ++i)
     if (goals[i].at("interface") == "joint_angles") last_joint = i;
-  const sim::SceneConfig scene = sim::load_scene(kScene);
+  const world_model::SceneConfig scene = world_model::load_scene(kScene);
   const Eigen::Matrix3d R_base_world = scene.T_world_base.linear().transpose();
   const Eigen::Vector3d approach_base = R_base_world * best->candidate.T_world_hand.linear().col(0);
   const Eigen::Vector3d pre = site_in_base(goal_joints(goals[last_joint])).translation();
@@ -276,8 +277,8 @@ TEST(HardwareBackend, FullyClosedFingersAreClosedOnNothing) {
   const std::optional<SelectedGrasp> best = pick_grasp(be);
   ASSERT_TRUE(best);
   const bench::AttemptResult a = be.execute(*best);
-  EXPECT_EQ(a.outcome, "closed on nothing") << a.detail;
-  EXPECT_FALSE(a.success);
+  EXPECT_EQ(a.outcome, bench::Outcome::ClosedOnNothing) << a.detail;
+  EXPECT_FALSE(a.success());
 }
 
 namespace {

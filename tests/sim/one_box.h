@@ -15,8 +15,9 @@
 namespace vgrasp::test_scenes {
 
 struct OneBox {
-  sim::SceneConfig cfg = sim::load_scene(std::string(VGRASP_SOURCE_DIR) + "/scenes/tabletop.yaml");
-  sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+  world_model::SceneConfig cfg =
+      world_model::load_scene(std::string(VGRASP_SOURCE_DIR) + "/scenes/tabletop.yaml");
+  world_model::ObjectPool pool = world_model::load_pool(cfg.pool_file);
   std::unique_ptr<sim::World> world;
   GripperGeometry g;
   // `free_hand`: the free KG-2 instead of the arm (sim/physics_label.h).
@@ -31,7 +32,7 @@ struct OneBox {
   GraspCandidate top_down(double half, double below) const {
     const auto& o = world->objects()[0];
     const Eigen::Isometry3d T = world->object_pose(o);
-    const sim::ObjectSpec& spec = pool.objects[o.pool_index];
+    const world_model::ObjectSpec& spec = pool.objects[o.pool_index];
     const Eigen::Vector3d size = spec.parts[0].size;
     // The object's axis closest to vertical, and the horizontal one of the requested half-size.
     int up = 0;

@@ -7,11 +7,12 @@
 
 #include "vgrasp/core/kinematics.h"
 #include "vgrasp/core/random.h"
-#include "vgrasp/sim/arm_kinematics.h"
 #include "vgrasp/sim/world.h"
+#include "vgrasp/world_model/arm_kinematics.h"
 
 using namespace vgrasp;
 using namespace vgrasp::sim;
+using namespace vgrasp::world_model;
 
 namespace {
 

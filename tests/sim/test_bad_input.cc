@@ -9,6 +9,7 @@
 
 using namespace vgrasp;
 using namespace vgrasp::sim;
+using namespace vgrasp::world_model;
 namespace fs = std::filesystem;
 
 namespace {

@@ -23,7 +23,7 @@ TEST(ClassifierEndToEnd, CppInferenceMatchesPyTorchOnAFixedBatch) {
   p.rounds = 3;
   p.candidates_per_round = 8;
   p.candidates = 2400;  // 300 samples x 8 orientations
-  p.physics = false;  // geometric labels: the physics path has its own tests
+  p.physics = false;    // geometric labels: the physics path has its own tests
   p.progress = false;
   const std::string data = (dir / "data.h5").string(), model = (dir / "lenet.onnx").string(),
                     check = (dir / "check.h5").string();

@@ -6,12 +6,13 @@
 #include <chrono>
 #include <cstdio>
 
-#include "vgrasp/sim/arm_kinematics.h"
 #include "vgrasp/sim/grasp_execution.h"
 #include "vgrasp/sim/world.h"
+#include "vgrasp/world_model/arm_kinematics.h"
 
 using namespace vgrasp;
 using namespace vgrasp::sim;
+using namespace vgrasp::world_model;
 
 namespace {
 
@@ -51,7 +52,7 @@ TEST(GraspExecution, AGraspAcrossABoxsOppositeFacesEndsWithTheBoxInTheBin) {
               outcome_name(r.outcome), r.detail.c_str(), r.sim_time,
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
               1000 * r.slip);
-  EXPECT_EQ(r.outcome, ExecutionOutcome::Success) << outcome_name(r.outcome) << " " << r.detail;
+  EXPECT_EQ(r.outcome, bench::Outcome::Success) << outcome_name(r.outcome) << " " << r.detail;
   EXPECT_EQ(r.target, 1);
   EXPECT_EQ(r.held, 1);
   EXPECT_TRUE(object_in_box(w, w.objects()[0]));
@@ -66,7 +67,7 @@ TEST(GraspExecution, AGraspOnEmptyAirClosesOnNothing) {
   const GripperGeometry g;
   const ExecutionResult r =
       execute_grasp(w, top_grasp(Eigen::Vector3d(0.06, -0.06, 0), 0.015, g), g, 1);
-  EXPECT_EQ(r.outcome, ExecutionOutcome::ClosedOnNothing)
+  EXPECT_EQ(r.outcome, bench::Outcome::ClosedOnNothing)
       << outcome_name(r.outcome) << " " << r.detail;
   EXPECT_EQ(r.held, 0);
   EXPECT_FALSE(object_in_box(w, w.objects()[0]));
@@ -78,7 +79,7 @@ TEST(GraspExecution, AnUnreachableGraspIsAPlanningFailureAndTheArmDoesNotMove) {
   const JointVector before = arm_joints(w);
   const ExecutionResult r =
       execute_grasp(w, top_grasp(Eigen::Vector3d(-0.6, 0.0, 0), 0.015, g), g, 1);
-  EXPECT_EQ(r.outcome, ExecutionOutcome::PlanningFailure);
+  EXPECT_EQ(r.outcome, bench::Outcome::PlanningFailure);
   EXPECT_EQ(r.sim_time, 0.0);
   EXPECT_EQ(arm_joints(w), before);
 }

@@ -3,8 +3,10 @@
 // sum to 1, a drop box out of reach, a bad model) fails before any trial runs.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "vgrasp/bench/experiment.h"
@@ -62,6 +64,57 @@ TEST(Experiment, SameSeedsAndConfigGiveTheSameTrialLogByteForByte) {
   EXPECT_EQ(logs[0], logs[1]);
 }
 
+// The first round of the committed Table 2 (results/table2, tools/table2.sh: --full --clearance,
+// evaluation seed 1000, steps, 1 camera, vcloud), run again: every record as committed. The
+// classifier's float scores (and eq. 2's values made from them) may differ in the 7th digit
+// between CPUs (measured: docs/issue14/measurements.md); everything else is compared exactly.
+TEST(Experiment, TheCommittedTable2RoundIsReproduced) {
+  bench::DetectorSetup ds;
+  ds.model_path = kRoot + "/models/classifier/lenet_15ch.onnx";
+  ds.params.perception.candidates.approach_sweep = ds.params.motion.pregrasp;  // --clearance
+  ds.params.perception.candidates.reject_background_closing = true;
+  sim::SimRoundOptions so;
+  so.scenes_dir = kRoot + "/scenes";
+  bench::ExperimentParams p;
+  p.rounds = 1;
+  p.first_seed = 1000;
+  p.clearance = true;
+  p.progress = false;
+  const bench::StageSpec stage{"steps", 1, DetectorKind::VCloud};
+  const fs::path out = fs::temp_directory_path() / "vgrasp_experiment_table2_r0";
+  fs::remove_all(out);
+  bench::run_experiment(
+      {stage}, p, bench::classifier_detectors(ds),
+      [so] { return std::make_unique<sim::SimRoundSource>(so); }, out.string());
+  std::vector<nlohmann::json> committed, now;
+  {
+    std::ifstream f(kRoot + "/results/table2/trials.jsonl");
+    std::string line;
+    while (std::getline(f, line)) {
+      const auto j = nlohmann::json::parse(line);
+      if (j.at("stage").at("background") == "steps" && j.at("stage").at("cameras") == 1 &&
+          j.at("stage").at("detector") == "vcloud" && j.at("round") == 0)
+        committed.push_back(j);
+    }
+    std::ifstream g(out / "trials.jsonl");
+    while (std::getline(g, line)) now.push_back(nlohmann::json::parse(line));
+  }
+  ASSERT_GE(committed.size(), 2u);  // the round record and at least one detection
+  ASSERT_EQ(now.size(), committed.size());
+  for (size_t i = 0; i < now.size(); ++i) {
+    nlohmann::json a = committed[i], b = now[i];
+    if (a.contains("grasp") && b.contains("grasp")) {
+      for (const char* k : {"score", "value"}) {
+        const double x = a["grasp"][k].get<double>(), y = b["grasp"][k].get<double>();
+        EXPECT_NEAR(x, y, 1e-5 * std::max(1.0, std::abs(x))) << "record " << i << " grasp." << k;
+        a["grasp"].erase(k);
+        b["grasp"].erase(k);
+      }
+    }
+    EXPECT_EQ(a.dump(), b.dump()) << "record " << i;
+  }
+}
+
 TEST(Experiment, BadInputFailsBeforeAnyTrialWithOneClearError) {
   auto message = [](auto&& f) {
     try {
@@ -88,16 +141,16 @@ TEST(Experiment, BadInputFailsBeforeAnyTrialWithOneClearError) {
   EXPECT_NE(message([&] { bench::classifier_detectors(ds); }).find("/nonexistent/model.onnx"),
             std::string::npos);
   // A drop box 1.5 m behind the robot's base: out of the Mico2's reach.
-  sim::SceneConfig cfg = sim::load_scene(kRoot + "/scenes/tabletop.yaml");
-  const sim::ObjectPool pool = sim::load_pool(cfg.pool_file);
+  world_model::SceneConfig cfg = world_model::load_scene(kRoot + "/scenes/tabletop.yaml");
+  const world_model::ObjectPool pool = world_model::load_pool(cfg.pool_file);
   sim::WorldOptions wo;
   wo.num_objects = 0;
   wo.settle = false;
   {
     sim::World w(cfg, pool, 1, wo);
-    EXPECT_TRUE(sim::drop_pose_reachable(w, GripperGeometry{}, sim::ExecutionParams{}));
+    EXPECT_TRUE(world_model::drop_pose_reachable(w, GripperGeometry{}, sim::ExecutionParams{}));
   }
   cfg.box.center = Eigen::Vector3d(2.0, 0.0, 0.0);
   sim::World far(cfg, pool, 1, wo);
-  EXPECT_FALSE(sim::drop_pose_reachable(far, GripperGeometry{}, sim::ExecutionParams{}));
+  EXPECT_FALSE(world_model::drop_pose_reachable(far, GripperGeometry{}, sim::ExecutionParams{}));
 }

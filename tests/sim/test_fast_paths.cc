@@ -7,14 +7,15 @@
 
 #include "vgrasp/core/classifier.h"
 #include "vgrasp/core/detector.h"
-#include "vgrasp/sim/arm_kinematics.h"
 #include "vgrasp/sim/egl_context.h"
 #include "vgrasp/sim/grasp_execution.h"
 #include "vgrasp/sim/sim_backend.h"
 #include "vgrasp/sim/world.h"
+#include "vgrasp/world_model/arm_kinematics.h"
 
 using namespace vgrasp;
 using namespace vgrasp::sim;
+using namespace vgrasp::world_model;
 
 TEST(FastPaths, ChooseTheSameGraspAsThePaperOrderWithMujocoKinematics) {
   const std::string root = VGRASP_SOURCE_DIR;
@@ -97,10 +98,10 @@ TEST(FastPaths, KinematicReturnKeepsOutcomesAndTheFieldAsTheSimulatedReturn) {
       const ExecutionResult x = execute_grasp(a, d.best->candidate.T_world_hand, g, 7, fast);
       const ExecutionResult y = execute_grasp(b, d.best->candidate.T_world_hand, g, 7, plain);
       const std::string where = std::string(scene) + " seed " + std::to_string(seed);
-      EXPECT_EQ(x.outcome == ExecutionOutcome::PlanningFailure,
-                y.outcome == ExecutionOutcome::PlanningFailure)
+      EXPECT_EQ(x.outcome == bench::Outcome::PlanningFailure,
+                y.outcome == bench::Outcome::PlanningFailure)
           << where;
-      if (x.outcome == ExecutionOutcome::PlanningFailure) continue;  // the arm never moved
+      if (x.outcome == bench::Outcome::PlanningFailure) continue;  // the arm never moved
       ++executed;
       held += x.held != 0;
       EXPECT_EQ(outcome_name(x.outcome), std::string(outcome_name(y.outcome))) << where;

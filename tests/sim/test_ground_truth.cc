@@ -8,6 +8,7 @@
 
 using namespace vgrasp;
 using namespace vgrasp::sim;
+using namespace vgrasp::world_model;
 
 namespace {
 

@@ -18,6 +18,7 @@
 
 using namespace vgrasp;
 using namespace vgrasp::sim;
+using namespace vgrasp::world_model;
 
 TEST(Hold, PoolObjectsStayInTheFingersAlongTheTransportPath) {
   SceneConfig cfg = load_scene(std::string(VGRASP_SOURCE_DIR) + "/scenes/tabletop.yaml");
@@ -84,7 +85,7 @@ TEST(Hold, PoolObjectsStayInTheFingersAlongTheTransportPath) {
     }
     const ExecutionResult r = execute_grasp(w, H, g, 1);
     ++tried;
-    const bool ok = r.outcome == ExecutionOutcome::Success;
+    const bool ok = r.outcome == bench::Outcome::Success;
     arrived += ok;
     if (r.held) slips.push_back(r.slip);
     std::printf("%-16s %-24s %9.1f %8.0f\n", spec.name.c_str(), outcome_name(r.outcome),

@@ -10,6 +10,7 @@
 
 using namespace vgrasp;
 using namespace vgrasp::sim;
+using namespace vgrasp::world_model;
 using vgrasp::test_scenes::OneBox;
 
 TEST(Oracle, AcrossABoxIsPositiveAndEmptyAirNegativeForBoth) {

@@ -8,6 +8,7 @@
 
 using namespace vgrasp;
 using namespace vgrasp::sim;
+using namespace vgrasp::world_model;
 using vgrasp::test_scenes::OneBox;
 
 TEST(PhysicsLabel, AHandAroundTwoOppositeFacesLiftsTheBox) {

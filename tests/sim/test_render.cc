@@ -13,6 +13,7 @@
 
 using namespace vgrasp;
 using namespace vgrasp::sim;
+using namespace vgrasp::world_model;
 
 namespace {
 const std::string kScenes = std::string(VGRASP_SOURCE_DIR) + "/scenes/";

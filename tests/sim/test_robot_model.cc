@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "vgrasp/core/gripper.h"
-#include "vgrasp/sim/hand_frame.h"
+#include "vgrasp/world_model/hand_frame.h"
 
 using Eigen::Matrix3d;
 using Eigen::Matrix4d;
@@ -148,7 +148,7 @@ std::vector<Eigen::Vector3d> corners_in_hand(const mjModel* m, const mjData* d, 
       Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g);
   const vgrasp::GripperGeometry gg;
   const Eigen::Isometry3d T_hand_geom =
-      (T_world_link6 * vgrasp::sim::T_link6_hand(gg)).inverse() * T_world_geom;
+      (T_world_link6 * vgrasp::world_model::T_link6_hand(gg)).inverse() * T_world_geom;
   std::vector<Eigen::Vector3d> out;
   const Eigen::Vector3d half(m->geom_size + 3 * g);
   for (int c = 0; c < 8; ++c)
@@ -184,7 +184,7 @@ TEST(RobotModel, ThePreshapeIsTheModelledHandAndFullyOpenIsNot) {
       }
   };
   double inner, outer, x_max, x_min;
-  pads_at(vgrasp::sim::kPreshapeCtrl, inner, outer, x_max, x_min);
+  pads_at(vgrasp::world_model::kPreshapeCtrl, inner, outer, x_max, x_min);
   EXPECT_GE(inner, g.max_aperture / 2);  // the modelled aperture is free between the pads
   EXPECT_LE(inner, g.max_aperture / 2 + 0.003);
   EXPECT_LE(outer, g.max_aperture / 2 + g.finger_width + 0.01);

@@ -9,6 +9,7 @@
 
 using namespace vgrasp;
 using namespace vgrasp::sim;
+using namespace vgrasp::world_model;
 
 namespace {
 std::vector<hsize_t> dims_of(hid_t f, const char* name) {

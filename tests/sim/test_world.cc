@@ -9,6 +9,7 @@
 #include "vgrasp/sim/world.h"
 
 using namespace vgrasp::sim;
+using namespace vgrasp::world_model;
 namespace fs = std::filesystem;
 
 namespace {

@@ -27,13 +27,23 @@ struct Observation {
   double stamp = 0.0;         // seconds
 };
 
+// What became of one grasp: the same words in every backend and in the trial log.
+enum class Outcome {
+  Success,               // the grasped object ended in the box
+  PlanningFailure,       // no IK or no collision-free path: the arm did not move (§4.3: neither
+                         // an attempt nor a trial)
+  CollidedOnApproach,    // the arm or hand hit the background, the box or another object
+  TouchedBeforeClosing,  // the target was pushed before the fingers closed
+  ClosedOnNothing,       // no object between both fingers after closing
+  DroppedWhileCarrying,  // held after closing, but not in the box at the end
+};
+const char* outcome_name(Outcome o);  // "success", "planning failure", ... (the trial log's words)
+
 // What became of one executed grasp.
 struct AttemptResult {
-  // "success", "planning failure", "collided on approach", "touched before closing",
-  // "closed on nothing", "dropped while carrying" (sim/grasp_execution.h), or a backend's own.
-  std::string outcome;
-  bool success = false;           // the object ended in the box
-  bool planning_failure = false;  // the arm did not move: neither an attempt nor a trial (§4.3)
+  Outcome outcome = Outcome::PlanningFailure;
+  bool success() const { return outcome == Outcome::Success; }
+  bool planning_failure() const { return outcome == Outcome::PlanningFailure; }
   std::string detail;
   double execution_seconds = 0;  // of robot time (simulated or real)
   // Ground-truth diagnosis of the grasp before it was executed, where the backend can tell

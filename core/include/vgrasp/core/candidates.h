@@ -76,6 +76,28 @@ struct CandidateParams {
   int antipodal_min_points = 3;                // GPD min_viable is 6 on its 3 mm voxels of dense
                                                // mesh clouds; our 3 mm map has ~1 point per voxel
   int threads = 2;
+
+  // The fields a configuration file may set (param_fields.h); `background` and `threads` are the
+  // run's, not the method's.
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.integer("num_candidates", s.num_candidates, 8, 1000000, "N, hand poses (paper §4.1: 2000)");
+    v.number("nn_radius", s.nn_radius, 1e-4, 0.1, "m (GPD nn_radius)");
+    v.number("normals_radius", s.normals_radius, 1e-4, 0.1, "m");
+    v.integer("num_orientations", s.num_orientations, 1, 64, "GPD: 8");
+    v.integer("num_finger_placements", s.num_finger_placements, 1, 100, "GPD: 10");
+    v.number("deepen_step", s.deepen_step, 1e-4, 0.05, "m (GPD deepen_hand)");
+    v.integer("min_closing_points", s.min_closing_points, 1, 10000, "");
+    v.number("min_width", s.min_width, 0.0, 0.2, "m");
+    v.number("palm_thickness", s.palm_thickness, 0.0, 0.2, "m");
+    v.number("min_sample_height", s.min_sample_height, -0.1, 0.5, "m (GPD sample_above_plane)");
+    v.number("approach_sweep", s.approach_sweep, 0.0, 0.5, "m (issue 13)");
+    v.number("max_closing_gap", s.max_closing_gap, 0.0, 0.2, "m (issue 13)");
+    v.flag("reject_background_closing", s.reject_background_closing, "(issue 13)");
+    v.number("friction_cone", s.friction_cone, 0.0, M_PI / 2, "rad (GPD 20°)");
+    v.number("antipodal_band", s.antipodal_band, 0.0, 0.05, "m");
+    v.integer("antipodal_min_points", s.antipodal_min_points, 1, 1000, "");
+  }
 };
 
 struct CandidateStats {

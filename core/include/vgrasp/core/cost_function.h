@@ -12,6 +12,13 @@ struct CostWeights {
   // paper §3.3: "The value of the coefficients a1, ..., a4 in the experiments were 0.4, 0.4, 0.1,
   // and 0.1"
   double visibility = 0.4, classifier = 0.4, manipulability = 0.1, arm_config = 0.1;
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.number("visibility", s.visibility, 0.0, 1.0, "a1, paper §3.3: 0.4");
+    v.number("classifier", s.classifier, 0.0, 1.0, "a2, paper §3.3: 0.4");
+    v.number("manipulability", s.manipulability, 0.0, 1.0, "a3, paper §3.3: 0.1");
+    v.number("arm_config", s.arm_config, 0.0, 1.0, "a4, paper §3.3: 0.1");
+  }
   // Throws vgrasp::Error unless every weight is finite and >= 0 and they sum to 1 (within 1e-3):
   // E is compared only within a detection, but a sum far from 1 is almost always a typo.
   void validate() const;

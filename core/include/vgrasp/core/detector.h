@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "vgrasp/core/cost_function.h"
+#include "vgrasp/core/grasp_motion.h"
 #include "vgrasp/core/grasp_scorer.h"
 #include "vgrasp/core/kinematics.h"
 #include "vgrasp/core/perception.h"
@@ -29,8 +30,7 @@ struct DetectorParams {
   PerceptionParams perception;  // apply_visibility_filters is set from the kind
   CostWeights weights;          // paper §3.3
   HeuristicParams heuristic;
-  double pregrasp = 0.06;         // m: a candidate is reachable only with its pre-grasp pose ...
-  double lift = 0.10;             // m: ... and the pose lifted straight up after closing
+  GraspMotion motion;  // a candidate is reachable only with its pre-grasp pose and its lift
   double min_tip_height = 0.003;  // m above the table: lower fingertips are infeasible (§3.1.6)
   double joint_limit_margin = 0.087;  // rad (5°) from a limit: infeasible (§3.1.6)
   // vcloud and gpd-heuristic: test step VII's feasibility before step VI and score only the
@@ -40,6 +40,18 @@ struct DetectorParams {
   // classify every candidate anyway.
   bool reachability_first = true;
   void validate() const;
+  // The fields a configuration file may set (param_fields.h), grouped as the paper's steps:
+  // candidates (IV), filters (V), cost (VII, eq. 2). The motion is shared with the execution and
+  // set once (the configuration's top-level `motion`).
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.group("candidates", s.perception.candidates);
+    v.group("filters", s.perception.visibility);
+    v.group("cost", s.weights);
+    v.number("min_tip_height", s.min_tip_height, -0.05, 0.1, "m above the table (thesis §3.1.6)");
+    v.number("joint_limit_margin", s.joint_limit_margin, 0.0, 1.0, "rad (thesis §3.1.6: 5°)");
+    v.flag("reachability_first", s.reachability_first, "step VII before VI (same grasp)");
+  }
 };
 
 struct SelectedGrasp {

@@ -18,6 +18,11 @@ namespace vgrasp {
 struct VisibilityParams {
   double min_visibility = 0.9;  // paper §3.2: "a threshold (90% in our experiments)"
   int image_pixels = 60;        // paper §2.4: grasp images of 60 x 60 pixels, as GPD
+  // image_pixels is the shipped classifier's input size, not a free parameter.
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.number("min_visibility", s.min_visibility, 0.0, 1.0, "V_g threshold, paper §3.2: 0.9");
+  }
 };
 
 // The images of Fig. 10 for one candidate, row = approach (x from palm 0 to fingertips), column =

@@ -3,12 +3,12 @@
 // scene description the simulation uses (the set-up's background, base pose, box and park pose
 // come from the scene YAML), so `--backend hardware` changes nothing else in an experiment.
 //
-// An attempt: plan everything (sim/grasp_execution.h plan_grasp) -> check every hand position
-// against the workspace limits -> (first motion only) the operator confirms -> fingers open ->
-// joint goals to the pre-grasp -> tool-pose goals along the approach -> fingers close -> tool-pose
-// goals up -> joint goals over the box -> fingers open -> joint goals back to the park pose. The
-// final finger position tells a closed hand from one that holds something; the operator says
-// whether the object reached the box.
+// An attempt: plan everything (world_model/grasp_plan.h, as the simulated arm plans) -> check every
+// hand position against the workspace limits -> (first motion only) the operator confirms ->
+// fingers open -> joint goals to the pre-grasp -> tool-pose goals along the approach -> fingers
+// close -> tool-pose goals up -> joint goals over the box -> fingers open -> joint goals back to
+// the park pose. The final finger position tells a closed hand from one that holds something; the
+// operator says whether the object reached the box.
 #pragma once
 
 #include <memory>
@@ -19,7 +19,7 @@
 #include "vgrasp/bench/experiment.h"
 #include "vgrasp/hardware/hardware_config.h"
 #include "vgrasp/hardware/operator.h"
-#include "vgrasp/sim/grasp_execution.h"
+#include "vgrasp/world_model/grasp_plan.h"
 
 namespace vgrasp::hardware {
 
@@ -27,7 +27,8 @@ class HardwareBackend final : public bench::Backend {
  public:
   // Starts the ROS node, subscribes to the cameras, connects to the driver; throws
   // bench::BackendFault (no master, no driver, no joint state) or vgrasp::Error (bad files).
-  HardwareBackend(const HardwareConfig& cfg, Operator& op, const sim::ExecutionParams& p = {});
+  HardwareBackend(const HardwareConfig& cfg, Operator& op,
+                  const world_model::GraspPlanParams& p = {});
   ~HardwareBackend() override;
 
   std::string name() const override { return "hardware"; }
@@ -48,7 +49,7 @@ class HardwareBackend final : public bench::Backend {
   std::unique_ptr<Impl> impl_;
   HardwareConfig cfg_;
   Operator& op_;
-  sim::ExecutionParams exec_;
+  world_model::GraspPlanParams plan_params_;
   int active_cameras_ = 0;
   int successes_ = 0;
   int attempts_ = 0;

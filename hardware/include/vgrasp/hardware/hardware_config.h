@@ -17,6 +17,13 @@ struct RosCameraConfig {
   std::string depth_topic = "/camera/depth/image_rect_raw";
   std::string info_topic = "/camera/depth/camera_info";
   std::string calibration;  // JSON from `vgrasp calibrate` (T_world_cam of the optical frame)
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.text("name", s.name, "");
+    v.text("depth_topic", s.depth_topic, "16UC1, mm");
+    v.text("info_topic", s.info_topic, "sensor_msgs/CameraInfo");
+    v.text("calibration", s.calibration, "relative to this file");
+  }
 };
 
 struct SafetyLimits {
@@ -26,6 +33,14 @@ struct SafetyLimits {
   double max_cartesian_step = 0.03;  // m: tool-pose goals are split into steps at most this long
   double max_joint_speed = 1.0;      // rad/s in out/joint_state above which the arm is stopped
   void validate(const std::string& file) const;
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.vector3("workspace_min", s.workspace_min, -3.0, 3.0, "m, world frame");
+    v.vector3("workspace_max", s.workspace_max, -3.0, 3.0, "m, world frame");
+    v.number("max_joint_step", s.max_joint_step, 1e-3, 1.0, "rad");
+    v.number("max_cartesian_step", s.max_cartesian_step, 1e-4, 0.1, "m");
+    v.number("max_joint_speed", s.max_joint_speed, 1e-3, 10.0, "rad/s");
+  }
 };
 
 struct HardwareConfig {
@@ -52,6 +67,23 @@ struct HardwareConfig {
   double empty_share = 0.95;
   bool confirm_first_motion = true;
   SafetyLimits safety;
+  // The keys besides `scene`, `background_seed` and `cameras` (core/param_fields.h).
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.text("driver", s.driver, "kinova-ros node namespace");
+    v.text("base_frame", s.base_frame, "frame of tool-pose goals");
+    v.text("joint_prefix", s.joint_prefix, "joint names in out/joint_state");
+    v.number("frame_timeout", s.frame_timeout, 1e-3, 3600.0, "s");
+    v.number("server_timeout", s.server_timeout, 1e-3, 3600.0, "s");
+    v.number("action_timeout", s.action_timeout, 1e-3, 3600.0, "s");
+    v.number("joint_state_timeout", s.joint_state_timeout, 1e-3, 3600.0, "s");
+    v.number("finger_open", s.finger_open, 0.0, 7000.0, "turns (KG-2: 0 open)");
+    v.number("finger_closed", s.finger_closed, 0.0, 7000.0, "turns (KG-2: ~6800 closed)");
+    v.number("finger_preshape", s.finger_preshape, 0.0, 7000.0, "turns (the modelled hand)");
+    v.number("empty_share", s.empty_share, 0.5, 1.0, "of finger_closed: closed on nothing");
+    v.flag("confirm_first_motion", s.confirm_first_motion, "the operator confirms");
+    v.group("safety", s.safety);
+  }
 };
 
 // Throws vgrasp::Error naming the file and field of any mistake; relative paths are taken from

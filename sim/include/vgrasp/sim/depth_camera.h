@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "vgrasp/core/frame.h"
-#include "vgrasp/sim/scene_config.h"
 #include "vgrasp/sim/world.h"
+#include "vgrasp/world_model/scene_config.h"
 
 namespace vgrasp::sim {
 
@@ -36,7 +36,7 @@ class DepthRenderer {
 
   // The ideal depth of camera `cam` (noise-free, NaN where nothing was hit), with object ids if
   // `with_ids`.
-  Frame render(const CameraSpec& cam, bool with_ids = true);
+  Frame render(const world_model::CameraSpec& cam, bool with_ids = true);
   RgbImage render_rgb(const std::string& camera, int width, int height);
 
  private:
@@ -46,6 +46,6 @@ class DepthRenderer {
 
 // Depth by casting one ray per pixel with mj_ray on the CPU (same camera model as render()).
 // Sets object_id from the hit geoms. `threads` splits rows between threads.
-Frame raycast_depth(const World& world, const CameraSpec& cam, int threads = 1);
+Frame raycast_depth(const World& world, const world_model::CameraSpec& cam, int threads = 1);
 
 }  // namespace vgrasp::sim

@@ -8,8 +8,9 @@
 #include <vector>
 
 #include "vgrasp/core/candidates.h"
+#include "vgrasp/core/grasp_motion.h"
 #include "vgrasp/core/gripper.h"
-#include "vgrasp/sim/object_pool.h"
+#include "vgrasp/world_model/object_pool.h"
 
 namespace vgrasp::sim {
 
@@ -22,8 +23,8 @@ struct SurfaceSamples {
 // Samples the outer surface of `spec` (parts' surfaces inside another part are dropped) at about
 // `spacing` metres, posed at T_world_obj, tagged with `id`. Mesh and MJCF objects: not supported
 // here (their ground truth is the MuJoCo geometry); throws vgrasp::Error naming the object.
-void sample_surface(const ObjectSpec& spec, const Eigen::Isometry3d& T_world_obj, int id,
-                    double spacing, SurfaceSamples& out);
+void sample_surface(const world_model::ObjectSpec& spec, const Eigen::Isometry3d& T_world_obj,
+                    int id, double spacing, SurfaceSamples& out);
 
 struct GeometricLabelParams {
   double friction_cone = 20.0 * M_PI / 180.0;  // GPD friction_coeff 20°
@@ -31,10 +32,10 @@ struct GeometricLabelParams {
   int min_points = 3;                          // contacts needed on each side
   double palm_thickness = 0.03;                // m, as in candidate generation
   // The approach as the arm runs it (issue 13): the hand must also be free at `sweep_poses`
-  // poses back along the approach up to `pregrasp` (ExecutionParams::pregrasp); 0: the final pose
+  // poses back along the approach up to motion.pregrasp; 0: the final pose
   // only, GPD's label (the default; the oracles use it, the training data sweeps).
   int sweep_poses = 0;
-  double pregrasp = 0.06;  // m
+  GraspMotion motion;  // the pre-grasp line swept (grasp_motion.h)
 };
 
 // True when the hand at c.T_world_hand, and along its approach, collides with no ground-truth

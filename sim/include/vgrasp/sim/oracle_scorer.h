@@ -21,7 +21,8 @@ namespace vgrasp::sim {
 class GeometricOracle final : public GraspScorer {
  public:
   // Ground truth of `world` as it is now: object surfaces at 2 mm, background blocks at 4 mm.
-  GeometricOracle(const World& world, const ObjectPool& pool, const GripperGeometry& g);
+  GeometricOracle(const World& world, const world_model::ObjectPool& pool,
+                  const GripperGeometry& g);
   std::string name() const override { return "oracle-geometric"; }
   std::vector<float> score(const std::vector<GraspCandidate>& candidates,
                            const PerceptionResult& perception,
@@ -37,8 +38,8 @@ class GeometricOracle final : public GraspScorer {
 class PhysicsOracle final : public GraspScorer {
  public:
   // A free-hand copy of `world` with its objects where they are now. `k`: positives to find.
-  PhysicsOracle(const World& world, const ObjectPool& pool, const GripperGeometry& g, int k,
-                const PhysicsLabelParams& p = {});
+  PhysicsOracle(const World& world, const world_model::ObjectPool& pool, const GripperGeometry& g,
+                int k, const PhysicsLabelParams& p = {});
   ~PhysicsOracle() override;
   std::string name() const override { return "oracle-physics"; }
   int max_positives() const override { return k_; }
@@ -59,6 +60,7 @@ class PhysicsOracle final : public GraspScorer {
 
 // "oracle-geometric" or "oracle-physics" for `world` now; throws naming the scorer otherwise.
 std::unique_ptr<GraspScorer> make_oracle(const std::string& name, const World& world,
-                                         const ObjectPool& pool, const GripperGeometry& g, int k);
+                                         const world_model::ObjectPool& pool,
+                                         const GripperGeometry& g, int k);
 
 }  // namespace vgrasp::sim

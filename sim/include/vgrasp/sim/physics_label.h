@@ -18,23 +18,24 @@
 #include <string>
 
 #include "vgrasp/core/candidates.h"
+#include "vgrasp/core/grasp_motion.h"
 #include "vgrasp/core/gripper.h"
-#include "vgrasp/sim/hand_frame.h"
 #include "vgrasp/sim/world.h"
+#include "vgrasp/world_model/hand_frame.h"
 
 namespace vgrasp::sim {
 
 struct PhysicsLabelParams {
-  double pregrasp = 0.06;            // m back along the approach (as ExecutionParams::pregrasp)
-  double approach_time = 0.4;        // s to move in
-  double close_time = 0.6;           // s to close
-  double close_ctrl = 1.45;          // rad, the gripper command when closed (range 0..1.51)
-  double open_ctrl = kPreshapeCtrl;  // rad, the pre-shape before the approach (hand_frame.h);
-                                     // 0: fully open (the issue-4 label)
-  double lift = 0.10;                // m (as ExecutionParams::lift; VGN lifts 10 cm)
-  double lift_time = 0.8;            // s
-  double hold_time = 0.4;            // s held still at the top, and again after the carry
-  double min_rise = 0.05;            // m the object must rise with the hand
+  GraspMotion motion;          // the pre-grasp and lift lines, as the arm follows them
+  double approach_time = 0.4;  // s to move in
+  double close_time = 0.6;     // s to close
+  double close_ctrl = 1.45;    // rad, the gripper command when closed (range 0..1.51)
+  double open_ctrl =
+      world_model::kPreshapeCtrl;  // rad, the pre-shape before the approach (hand_frame.h);
+                                   // 0: fully open (the issue-4 label)
+  double lift_time = 0.8;          // s
+  double hold_time = 0.4;          // s held still at the top, and again after the carry
+  double min_rise = 0.05;          // m the object must rise with the hand
   // The approach sweep (step 2): poses along the line, and the overlap counted as a collision
   // (ExecutionParams::penetration). sweep_poses = 0 switches the check off (the issue-4 label).
   int sweep_poses = 9;
@@ -69,10 +70,6 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
 // the closing region, within 8 cm; 0 when none is. Shared with grasp execution.
 int grasp_target(const World& world, const Eigen::Isometry3d& T_world_hand,
                  const GripperGeometry& g);
-
-// The four release poses over the drop box (hand frame: approach straight down, closing direction
-// at yaw 0, 90, 180, 270 degrees), the palm `drop_height` above the rim. Shared with execution.
-std::array<Eigen::Isometry3d, 4> release_poses(const World& world, double drop_height);
 
 // Puts the free KG-2's base (World built with free_hand) at T_world_base, at rest; positions
 // only (call mj_forward or mj_fwdPosition after it).

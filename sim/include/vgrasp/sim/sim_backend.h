@@ -32,14 +32,14 @@ class SimBackend : public bench::Backend {
   // GPD's geometric test on the ground truth (costs ~0.5 s per attempt; for failure analysis).
   void set_diagnose(bool on) { diagnose_ = on; }
 
-  void set_noise(const NoiseParams& p) { noise_ = p; }
+  void set_noise(const world_model::NoiseParams& p) { noise_ = p; }
   World& world() { return *world_; }
   DepthRenderer& renderer() { return renderer_; }
 
  private:
   World* world_;
   DepthRenderer renderer_;
-  NoiseParams noise_;
+  world_model::NoiseParams noise_;
   uint64_t frames_taken_ = 0;  // a new noise draw per observation, reproducible from the seed
   uint64_t attempts_ = 0;      // a new planner seed per execution
   mutable std::unique_ptr<Kinematics> kin_;

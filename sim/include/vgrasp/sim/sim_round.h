@@ -9,7 +9,7 @@
 #include "vgrasp/bench/experiment.h"
 #include "vgrasp/sim/egl_context.h"
 #include "vgrasp/sim/grasp_execution.h"
-#include "vgrasp/sim/scene_config.h"
+#include "vgrasp/world_model/scene_config.h"
 
 namespace vgrasp::sim {
 

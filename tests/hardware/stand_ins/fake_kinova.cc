@@ -20,10 +20,10 @@
 #include <string>
 
 #include "vgrasp/core/error.h"
-#include "vgrasp/sim/arm_kinematics.h"
-#include "vgrasp/sim/object_pool.h"
-#include "vgrasp/sim/scene_config.h"
-#include "vgrasp/sim/world.h"
+#include "vgrasp/world_model/arm_kinematics.h"
+#include "vgrasp/world_model/object_pool.h"
+#include "vgrasp/world_model/scene_config.h"
+#include "vgrasp/world_model/scene_model.h"
 
 using nlohmann::json;
 
@@ -36,17 +36,17 @@ struct Options {
 
 class FakeDriver {
  public:
-  FakeDriver(const Options& o, vgrasp::sim::World& world)
+  FakeDriver(const Options& o, vgrasp::world_model::SceneModel& world)
       : o_(o),
         world_(world),
         kin_(world, gripper_),
-        T_hand_ee_(vgrasp::sim::end_effector_in_hand(world, gripper_)),
+        T_hand_ee_(vgrasp::world_model::end_effector_in_hand(world, gripper_)),
         T_world_base_(world.config().T_world_base),
         nh_(o.ns),
         joints_(nh_, "joints_action/joint_angles", false),
         pose_(nh_, "pose_action/tool_pose", false),
         fingers_(nh_, "fingers_action/finger_positions", false) {
-    q_ = vgrasp::sim::arm_joints(world);
+    q_ = vgrasp::world_model::arm_joints(world);
     record_ = std::fopen(o.record.c_str(), "a");
     if (!record_) throw vgrasp::Error(o.record + ": cannot open the record file");
     joints_.registerGoalCallback([this](auto gh) { on_joints(gh); });
@@ -187,9 +187,9 @@ class FakeDriver {
   }
 
   Options o_;
-  vgrasp::sim::World& world_;
+  vgrasp::world_model::SceneModel& world_;
   vgrasp::GripperGeometry gripper_;
-  vgrasp::sim::ArmKinematics kin_;
+  vgrasp::world_model::ArmKinematics kin_;
   Eigen::Isometry3d T_hand_ee_, T_world_base_;
   ros::NodeHandle nh_;
   actionlib::ActionServer<kinova_msgs::ArmJointAnglesAction> joints_;
@@ -244,12 +244,11 @@ int main(int argc, char** argv) {
   try {
     if (o.scene.empty() || o.record.empty())
       throw vgrasp::Error("--scene and --record are required");
-    const vgrasp::sim::SceneConfig cfg = vgrasp::sim::load_scene(o.scene);
-    const vgrasp::sim::ObjectPool pool = vgrasp::sim::load_pool(cfg.pool_file);
-    vgrasp::sim::WorldOptions wo;
+    const vgrasp::world_model::SceneConfig cfg = vgrasp::world_model::load_scene(o.scene);
+    const vgrasp::world_model::ObjectPool pool = vgrasp::world_model::load_pool(cfg.pool_file);
+    vgrasp::world_model::SceneModelOptions wo;
     wo.num_objects = 0;
-    wo.settle = false;
-    vgrasp::sim::World world(cfg, pool, 0, wo);
+    vgrasp::world_model::SceneModel world(cfg, pool, 0, wo);
     ros::init(argc, argv, "fake_kinova", ros::init_options::AnonymousName);
     FakeDriver driver(o, world);
     ros::AsyncSpinner spinner(2);

@@ -1,4 +1,4 @@
-#include "vgrasp/sim/object_pool.h"
+#include "vgrasp/world_model/object_pool.h"
 
 #include <mujoco/mujoco.h>
 #include <yaml-cpp/yaml.h>
@@ -11,11 +11,11 @@
 #include <set>
 
 #include "vgrasp/core/error.h"
-#include "yaml_util.h"
+#include "vgrasp/world_model/yaml_input.h"
 
 namespace fs = std::filesystem;
 
-namespace vgrasp::sim {
+namespace vgrasp::world_model {
 
 double Primitive::volume() const {
   const auto& s = size;
@@ -164,7 +164,7 @@ void expand_ring(const YAML::Node& n, const std::string& file, const std::string
 ObjectPool load_pool(const std::string& path) {
   ObjectPool pool;
   pool.file = path;
-  YAML::Node root = yu::load_file(path, "object pool");
+  YAML::Node root = load_yaml_map(path, "object pool");
   const YAML::Node objs = root["objects"];
   if (!objs || !objs.IsSequence() || objs.size() == 0)
     throw input_error(path, "objects", "expected a non-empty list of objects");
@@ -247,4 +247,4 @@ ObjectPool load_pool(const std::string& path) {
   return pool;
 }
 
-}  // namespace vgrasp::sim
+}  // namespace vgrasp::world_model

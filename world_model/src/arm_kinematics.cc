@@ -1,4 +1,4 @@
-#include "vgrasp/sim/arm_kinematics.h"
+#include "vgrasp/world_model/arm_kinematics.h"
 
 #include <mujoco/mujoco.h>
 
@@ -8,11 +8,11 @@
 
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/random.h"
-#include "vgrasp/sim/hand_frame.h"
+#include "vgrasp/world_model/hand_frame.h"
 
-namespace vgrasp::sim {
+namespace vgrasp::world_model {
 
-ArmAddresses arm_addresses(const World& world) {
+ArmAddresses arm_addresses(const SceneModel& world) {
   const mjModel* m = world.model();
   ArmAddresses a{};
   for (int j = 0; j < 6; ++j) {
@@ -31,14 +31,14 @@ ArmAddresses arm_addresses(const World& world) {
   return a;
 }
 
-JointVector arm_joints(const World& world) {
+JointVector arm_joints(const SceneModel& world) {
   const ArmAddresses a = arm_addresses(world);
   JointVector q;
   for (int j = 0; j < 6; ++j) q[j] = world.data()->qpos[a.qpos[j]];
   return q;
 }
 
-void set_arm_joints(World& world, const JointVector& q) {
+void set_arm_joints(SceneModel& world, const JointVector& q) {
   const ArmAddresses a = arm_addresses(world);
   mjData* d = world.data();
   for (int j = 0; j < 6; ++j) {
@@ -48,7 +48,7 @@ void set_arm_joints(World& world, const JointVector& q) {
   mj_forward(world.model(), d);
 }
 
-Eigen::Isometry3d end_effector_in_hand(const World& world, const GripperGeometry& g) {
+Eigen::Isometry3d end_effector_in_hand(const SceneModel& world, const GripperGeometry& g) {
   const mjModel* m = world.model();
   const int site = mj_name2id(m, mjOBJ_SITE, "end_effector");
   const int link6 = arm_addresses(world).link6_body;
@@ -203,7 +203,7 @@ struct ArmKinematics::Impl {
   }
 };
 
-ArmKinematics::ArmKinematics(const World& world, const GripperGeometry& g, const IkParams& p)
+ArmKinematics::ArmKinematics(const SceneModel& world, const GripperGeometry& g, const IkParams& p)
     : impl_(std::make_unique<Impl>()) {
   Impl& I = *impl_;
   I.m = world.model();
@@ -307,4 +307,4 @@ std::optional<JointVector> ArmKinematics::inverse(const Eigen::Isometry3d& T_wor
   return best;
 }
 
-}  // namespace vgrasp::sim
+}  // namespace vgrasp::world_model

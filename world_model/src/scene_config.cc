@@ -1,13 +1,13 @@
-#include "vgrasp/sim/scene_config.h"
+#include "vgrasp/world_model/scene_config.h"
 
 #include <filesystem>
 
 #include "vgrasp/core/error.h"
-#include "yaml_util.h"
+#include "vgrasp/world_model/yaml_input.h"
 
 namespace fs = std::filesystem;
 
-namespace vgrasp::sim {
+namespace vgrasp::world_model {
 
 Eigen::Isometry3d CameraSpec::T_world_cam() const {
   const Eigen::Vector3d z = (target - position).normalized();  // optical axis
@@ -31,7 +31,7 @@ std::string resolve(const fs::path& dir, const std::string& p) {
 }
 
 void load_rig(const std::string& path, SceneConfig& cfg) {
-  YAML::Node r = yu::load_file(path, "rig");
+  YAML::Node r = load_yaml_map(path, "rig");
   const fs::path dir = fs::path(path).parent_path();
   if (!r["robot"]) throw input_error(path, "robot", "missing (expected mjcf, base pose, park)");
   const YAML::Node rob = r["robot"];
@@ -40,6 +40,11 @@ void load_rig(const std::string& path, SceneConfig& cfg) {
     throw input_error(path, "robot.mjcf", "file not found: " + cfg.robot_file);
   cfg.hand_file = resolve(
       dir, yu::get_string(rob, "hand_mjcf", path, "robot", "../models/kg2_hand/kg2_hand.xml"));
+  // The fixed field: the rig's own (relative to the rig file), or the shipped one.
+  cfg.field_file = resolve(
+      dir, yu::get_string(r, "field_mjcf", path, "", VGRASP_SOURCE_DIR "/models/field/field.xml"));
+  if (!fs::exists(cfg.field_file))
+    throw input_error(path, "field_mjcf", "file not found: " + cfg.field_file);
   cfg.T_world_base = yu::get_pose(rob, path, "robot");
   cfg.park_qpos = yu::get_vec(rob, "park", path, "robot", 6);
 
@@ -74,23 +79,9 @@ void load_rig(const std::string& path, SceneConfig& cfg) {
     if ((cfg.box.inner.array() <= 0).any())
       throw input_error(path, "box.inner", "expected positive extents");
   }
-  if (r["sensor"]) {
-    const YAML::Node s = r["sensor"];
-    auto& n = cfg.noise;
-    n.enabled = yu::get_bool(s, "noise", path, "sensor", n.enabled);
-    n.subpixel = yu::get_double(s, "subpixel", path, "sensor", n.subpixel);
-    n.baseline = yu::get_double(s, "baseline", path, "sensor", n.baseline);
-    n.edge_jump = yu::get_double(s, "edge_jump", path, "sensor", n.edge_jump);
-    n.edge_dropout = yu::get_double(s, "edge_dropout", path, "sensor", n.edge_dropout);
-    n.hole_probability = yu::get_double(s, "hole_probability", path, "sensor", n.hole_probability);
-    n.quantum = yu::get_double(s, "quantum", path, "sensor", n.quantum);
-    n.min_depth = yu::get_double(s, "min_depth", path, "sensor", n.min_depth);
-    n.max_depth = yu::get_double(s, "max_depth", path, "sensor", n.max_depth);
-    if (!(n.subpixel >= 0 && n.baseline > 0 && n.edge_jump > 0 && n.edge_dropout >= 0 &&
-          n.edge_dropout <= 1 && n.hole_probability >= 0 && n.hole_probability <= 1 &&
-          n.quantum >= 0 && n.min_depth >= 0 && n.max_depth > n.min_depth))
-      throw input_error(path, "sensor", "noise parameters out of range");
-  }
+  read_fields(r["sensor"], path, "sensor", cfg.noise);
+  if (!(cfg.noise.max_depth > cfg.noise.min_depth))
+    throw input_error(path, "sensor.max_depth", "expected more than sensor.min_depth");
 }
 
 }  // namespace
@@ -98,7 +89,7 @@ void load_rig(const std::string& path, SceneConfig& cfg) {
 SceneConfig load_scene(const std::string& path) {
   SceneConfig cfg;
   cfg.file = path;
-  YAML::Node n = yu::load_file(path, "scene");
+  YAML::Node n = load_yaml_map(path, "scene");
   const fs::path dir = fs::path(path).parent_path();
   cfg.name = yu::get_string(n, "name", path, "");
   cfg.pool_file = resolve(dir, yu::get_string(n, "pool", path, ""));
@@ -150,23 +141,7 @@ SceneConfig load_scene(const std::string& path) {
   if (!(b.empty_probability >= 0 && b.empty_probability <= 1))
     throw input_error(path, "background.empty_probability", "expected a probability in [0, 1]");
 
-  if (n["settle"]) {
-    const YAML::Node s = n["settle"];
-    auto& st = cfg.settle;
-    st.drop_clearance = yu::get_double(s, "drop_clearance", path, "settle", st.drop_clearance);
-    st.drop_spacing = yu::get_double(s, "drop_spacing", path, "settle", st.drop_spacing);
-    st.max_time = yu::get_double(s, "max_time", path, "settle", st.max_time);
-    st.rest_time = yu::get_double(s, "rest_time", path, "settle", st.rest_time);
-    st.rest_motion = yu::get_double(s, "rest_motion", path, "settle", st.rest_motion);
-    st.rest_angle = yu::get_double(s, "rest_angle", path, "settle", st.rest_angle);
-    st.max_redrops = yu::get_int(s, "max_redrops", path, "settle", st.max_redrops);
-    st.linear_damping = yu::get_double(s, "linear_damping", path, "settle", st.linear_damping);
-    st.angular_damping = yu::get_double(s, "angular_damping", path, "settle", st.angular_damping);
-    if (!(st.drop_clearance >= 0 && st.drop_spacing >= 0 && st.max_time > 0 && st.rest_time >= 0 &&
-          st.rest_motion > 0 && st.rest_angle > 0 && st.max_redrops >= 0 &&
-          st.linear_damping >= 0 && st.angular_damping >= 0))
-      throw input_error(path, "settle", "parameters out of range");
-  }
+  read_fields(n["settle"], path, "settle", cfg.settle);
   load_rig(resolve(dir, yu::get_string(n, "rig", path, "")), cfg);
   return cfg;
 }
@@ -179,4 +154,4 @@ void use_cameras(SceneConfig& cfg, int n) {
   cfg.cameras.resize(static_cast<size_t>(n));
 }
 
-}  // namespace vgrasp::sim
+}  // namespace vgrasp::world_model

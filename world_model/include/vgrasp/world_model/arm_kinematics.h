@@ -1,5 +1,5 @@
-// The Mico2's kinematics on the MuJoCo model of a World (issue 5): forward kinematics, the hand
-// frame's Jacobian, and a numerical IK (damped least squares from several starts, joint limits
+// The Mico2's kinematics on the MuJoCo model of a SceneModel (issue 5): forward kinematics, the
+// hand frame's Jacobian, and a numerical IK (damped least squares from several starts, joint limits
 // respected, the solution closest to the current configuration). Implements core's Kinematics
 // interface so the detectors never see MuJoCo.
 #pragma once
@@ -8,9 +8,9 @@
 
 #include "vgrasp/core/gripper.h"
 #include "vgrasp/core/kinematics.h"
-#include "vgrasp/sim/world.h"
+#include "vgrasp/world_model/scene_model.h"
 
-namespace vgrasp::sim {
+namespace vgrasp::world_model {
 
 struct IkParams {
   double position_tolerance = 0.0005;  // m
@@ -23,11 +23,11 @@ struct IkParams {
   bool model_kinematics = false;
 };
 
-// Uses the World's model (which must outlive it) with its own mjData: it never moves the world.
+// Uses the scene model (which must outlive it) with its own mjData: it never moves the world.
 // Thread-safe unless IkParams::model_kinematics (then one instance per thread).
 class ArmKinematics final : public Kinematics {
  public:
-  ArmKinematics(const World& world, const GripperGeometry& g, const IkParams& p = {});
+  ArmKinematics(const SceneModel& world, const GripperGeometry& g, const IkParams& p = {});
   ~ArmKinematics() override;
   Eigen::Isometry3d forward(const JointVector& q) const override;
   Jacobian jacobian(const JointVector& q) const override;
@@ -43,17 +43,18 @@ class ArmKinematics final : public Kinematics {
   std::unique_ptr<Impl> impl_;
 };
 
-// The arm's joint angles in a World's current state, and their qpos / dof / actuator addresses.
-JointVector arm_joints(const World& world);
+// The arm's joint angles in a scene model's current state, and their qpos / dof / actuator
+// addresses.
+JointVector arm_joints(const SceneModel& world);
 // Puts the arm at q (positions only, velocities zeroed) and updates the kinematics; for a world
 // that mirrors a real arm (the hardware backend plans in one).
-void set_arm_joints(World& world, const JointVector& q);
+void set_arm_joints(SceneModel& world, const JointVector& q);
 // T_hand_ee: the MJCF site `end_effector` (= kinova-ros's end_effector frame, the frame of its
 // tool poses, facts §1.4) in the hand frame; fixed, read off the model.
-Eigen::Isometry3d end_effector_in_hand(const World& world, const GripperGeometry& g);
+Eigen::Isometry3d end_effector_in_hand(const SceneModel& world, const GripperGeometry& g);
 struct ArmAddresses {
   int qpos[6], dof[6], actuator[6], gripper_actuator, link6_body;
 };
-ArmAddresses arm_addresses(const World& world);
+ArmAddresses arm_addresses(const SceneModel& world);
 
-}  // namespace vgrasp::sim
+}  // namespace vgrasp::world_model

@@ -7,9 +7,36 @@
 #include <string>
 #include <vector>
 
-#include "vgrasp/sim/depth_noise.h"
+namespace vgrasp::world_model {
 
-namespace vgrasp::sim {
+// A D435-like depth noise model's parameters (facts §3.1), as the scene file gives them; the model
+// itself is the simulator's (sim/depth_noise.h).
+struct NoiseParams {
+  bool enabled = true;
+  double subpixel = 0.08;           // px; "commonly used typical value" (facts §3.1)
+  double baseline = 0.050;          // m; D435 stereo baseline (facts §3.1)
+  double edge_jump = 0.02;          // m; a neighbour this much farther or nearer marks an edge
+  double edge_dropout = 0.5;        // probability an edge pixel is invalid
+  double hole_probability = 0.002;  // probability any pixel is invalid
+  double quantum = 0.001;           // m; 16UC1 millimetres
+  double min_depth = 0.175;         // m; MinZ at 848 px (facts §3.1, derived)
+  double max_depth = 3.0;           // m
+  // The formula's sigma at depth z for focal length f_px.
+  double sigma(double z, double f_px) const { return z * z * subpixel / (f_px * baseline); }
+  // The rig file's `sensor` section (core/param_fields.h); `noise` switches the model.
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.flag("noise", s.enabled, "false: ideal depth");
+    v.number("subpixel", s.subpixel, 0.0, 1.0, "px (facts §3.1: 0.08)");
+    v.number("baseline", s.baseline, 1e-3, 1.0, "m (D435: 0.050)");
+    v.number("edge_jump", s.edge_jump, 1e-4, 1.0, "m");
+    v.number("edge_dropout", s.edge_dropout, 0.0, 1.0, "probability");
+    v.number("hole_probability", s.hole_probability, 0.0, 1.0, "probability");
+    v.number("quantum", s.quantum, 0.0, 0.1, "m (16UC1: 0.001)");
+    v.number("min_depth", s.min_depth, 0.0, 10.0, "m");
+    v.number("max_depth", s.max_depth, 0.01, 100.0, "m, above min_depth");
+  }
+};
 
 struct CameraSpec {
   std::string name;
@@ -48,6 +75,18 @@ struct SettleParams {
   int max_redrops = 8;            // per object: attempts to bring a stray back into the field
   double linear_damping = 0.01;   // N s/m on object free joints while settling only
   double angular_damping = 2e-3;  // N m s/rad on object free joints while settling only
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.number("drop_clearance", s.drop_clearance, 0.0, 1.0, "m");
+    v.number("drop_spacing", s.drop_spacing, 0.0, 1.0, "m");
+    v.number("max_time", s.max_time, 1e-3, 600.0, "s");
+    v.number("rest_time", s.rest_time, 0.0, 60.0, "s");
+    v.number("rest_motion", s.rest_motion, 1e-7, 0.1, "m");
+    v.number("rest_angle", s.rest_angle, 1e-7, 1.0, "rad");
+    v.integer("max_redrops", s.max_redrops, 0, 1000, "");
+    v.number("linear_damping", s.linear_damping, 0.0, 100.0, "N s/m");
+    v.number("angular_damping", s.angular_damping, 0.0, 100.0, "N m s/rad");
+  }
 };
 
 struct SceneConfig {
@@ -56,9 +95,9 @@ struct SceneConfig {
   std::string pool_file;                 // absolute
   std::string robot_file;                // absolute MJCF of the arm
   std::string hand_file;                 // absolute MJCF of the free-floating gripper (labelling)
+  std::string field_file;                // absolute MJCF of the fixed field (models/field)
   int objects_per_round = 10;            // paper §4.2
   Eigen::Vector2d field = {0.30, 0.30};  // field extents about O_f, m
-  double table_half = 0.7;               // table half side, m
   Background background;
   Eigen::Isometry3d T_world_base = Eigen::Isometry3d::Identity();
   std::vector<double> park_qpos;  // arm joints while observing (rad)
@@ -76,4 +115,4 @@ SceneConfig load_scene(const std::string& path);
 // Keeps the first `n` cameras of the rig (1 = camera 1 only, as the paper's single-camera runs).
 void use_cameras(SceneConfig& cfg, int n);
 
-}  // namespace vgrasp::sim
+}  // namespace vgrasp::world_model

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace vgrasp::sim {
+namespace vgrasp::world_model {
 
 // One convex part. `size` follows MuJoCo's geom convention: box = half extents (3), sphere =
 // radius (1), cylinder and capsule = radius, half length (2), ellipsoid = semi-axes (3).
@@ -57,4 +57,4 @@ ObjectPool load_pool(const std::string& path);
 // bounding-box centre. Throws naming the file if assimp cannot read it or it has no triangles.
 MeshData load_mesh(const std::string& path, double scale);
 
-}  // namespace vgrasp::sim
+}  // namespace vgrasp::world_model

@@ -16,9 +16,9 @@
 #include "vgrasp/core/error.h"
 #include "vgrasp/sim/depth_camera.h"
 #include "vgrasp/sim/egl_context.h"
-#include "vgrasp/sim/object_pool.h"
-#include "vgrasp/sim/scene_config.h"
 #include "vgrasp/sim/world.h"
+#include "vgrasp/world_model/object_pool.h"
+#include "vgrasp/world_model/scene_config.h"
 
 namespace {
 const char* kUsage =
@@ -66,9 +66,9 @@ int main(int argc, char** argv) {
   }
   try {
     if (scene_file.empty()) throw vgrasp::Error("--scene is required");
-    const vgrasp::sim::SceneConfig cfg = vgrasp::sim::load_scene(scene_file);
-    const vgrasp::sim::ObjectPool pool = vgrasp::sim::load_pool(cfg.pool_file);
-    const vgrasp::sim::CameraSpec* spec = nullptr;
+    const vgrasp::world_model::SceneConfig cfg = vgrasp::world_model::load_scene(scene_file);
+    const vgrasp::world_model::ObjectPool pool = vgrasp::world_model::load_pool(cfg.pool_file);
+    const vgrasp::world_model::CameraSpec* spec = nullptr;
     for (const auto& c : cfg.cameras)
       if (c.name == camera) spec = &c;
     if (!spec) throw vgrasp::Error(scene_file + ": no camera '" + camera + "' in the rig");

@@ -9,17 +9,17 @@
 #include <vector>
 
 #include "vgrasp/core/kinematics.h"
-#include "vgrasp/sim/world.h"
+#include "vgrasp/world_model/scene_model.h"
 
-namespace vgrasp::sim {
+namespace vgrasp::world_model {
 
-// Checks arm configurations against a copy of a World's state (objects where they are now).
+// Checks arm configurations against a copy of a scene model's state (objects where they are now).
 // Not thread-safe: one per thread.
 class ArmCollisionChecker {
  public:
-  explicit ArmCollisionChecker(const World& world);
+  explicit ArmCollisionChecker(const SceneModel& world);
   ~ArmCollisionChecker();
-  void sync(const World& world);  // copies the world's current state (after objects moved)
+  void sync(const SceneModel& world);  // copies the world's current state (after objects moved)
   // True when any robot geom (arm, hand, fingers) touches a non-robot geom at q. Contacts with
   // object `ignore_object` (1-based; 0 = none) are allowed: the target may touch the open fingers
   // at the grasp pose. `margin` (m) counts near misses as collisions.
@@ -38,6 +38,12 @@ struct PlannerParams {
   int max_iterations = 4000;  // RRT-Connect iterations before giving up (not wall time:
                               // a time limit would make the trial log machine-dependent)
   int shortcut_passes = 2;    // greedy shortcutting of the sampled path
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.number("check_step", s.check_step, 1e-3, 0.5, "rad between collision checks");
+    v.integer("max_iterations", s.max_iterations, 1, 1000000, "RRT-Connect iterations");
+    v.integer("shortcut_passes", s.shortcut_passes, 0, 100, "");
+  }
 };
 
 struct JointPath {
@@ -52,4 +58,4 @@ std::optional<JointPath> plan_joint_path(const ArmCollisionChecker& checker,
                                          const JointVector& lower, const JointVector& upper,
                                          uint64_t seed, const PlannerParams& p = {});
 
-}  // namespace vgrasp::sim
+}  // namespace vgrasp::world_model

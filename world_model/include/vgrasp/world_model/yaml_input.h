@@ -1,28 +1,72 @@
-// Small helpers that read typed YAML fields and turn every mistake into one vgrasp::Error naming
-// the file and the field. Private to sim/.
+// The one YAML reader of vgrasp (issue 14): parameter structs that list their fields
+// (core/param_fields.h) read declaratively — `--config FILE`, the scene's sensor and settle
+// sections, the hardware configuration — and typed getters (yu::) for the irregular parts (camera
+// lists, poses, object lists). Absent keys keep their defaults; a key the struct does not
+// list, a key given twice, a value of the wrong type or out of range is one error naming the
+// file, the line and the dotted path ("my.yaml:4: detector.cost.visibilty: unknown key (expected
+// one of visibility, classifier, manipulability, arm_config)").
 #pragma once
 
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Geometry>
-#include <filesystem>
+#include <cmath>
+#include <set>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/param_fields.h"
 
-namespace vgrasp::sim::yu {
+namespace vgrasp::world_model {
 
-inline YAML::Node load_file(const std::string& path, const std::string& what) {
-  if (!std::filesystem::exists(path)) throw input_error(path, "", what + " file not found");
-  try {
-    YAML::Node n = YAML::LoadFile(path);
-    if (!n.IsMap()) throw input_error(path, "", "expected a YAML map at the top level");
-    return n;
-  } catch (const YAML::Exception& e) {
-    throw input_error(path, "", "malformed YAML (" + std::string(e.what()) + ")");
+// Loads a YAML file whose top level is a map; errors name the file.
+YAML::Node load_yaml_map(const std::string& path, const std::string& what);
+// "FILE:LINE: PATH: what" (line of `n` as yaml-cpp marks it, 1-based).
+Error yaml_error(const std::string& file, const YAML::Node& n, const std::string& path,
+                 const std::string& what);
+
+class YamlFieldReader {
+ public:
+  // `map` must be a YAML map (or absent: nothing to read); throws on duplicate keys.
+  YamlFieldReader(const YAML::Node& map, std::string file, std::string prefix);
+  void number(const char* name, double& x, double lo, double hi, const char* = "");
+  void integer(const char* name, int& x, int lo, int hi, const char* = "");
+  void flag(const char* name, bool& x, const char* = "");
+  void vector3(const char* name, Eigen::Vector3d& x, double lo, double hi, const char* = "");
+  void text(const char* name, std::string& x, const char* = "");
+  template <class S>
+  void group(const char* name, S& s) {
+    const YAML::Node n = take(name);
+    if (!n) return;
+    YamlFieldReader sub(n, file_, field_path(prefix_, name));
+    S::fields(s, sub);
+    sub.finish();
   }
+  // Throws for the first key no field took, listing the fields that exist.
+  void finish() const;
+
+ private:
+  YAML::Node take(const char* name);  // the value under `name` (marks it read), or null
+  YAML::Node map_;
+  std::string file_, prefix_;
+  std::vector<std::string> names_;  // the fields asked for, in order
+  std::set<std::string> taken_;
+};
+
+// Reads the fields of `p` from `map` (a node of a file), e.g. read_fields(root["detector"], ...).
+template <class P>
+void read_fields(const YAML::Node& map, const std::string& file, const std::string& prefix, P& p) {
+  YamlFieldReader r(map, file, prefix);
+  P::fields(p, r);
+  r.finish();
 }
+
+}  // namespace vgrasp::world_model
+
+// Typed fields read one by one, each mistake one Error naming the file and the dotted field.
+namespace vgrasp::world_model::yu {
 
 inline std::string key(const std::string& field, const std::string& k) {
   return field.empty() ? k : field + "." + k;
@@ -118,4 +162,4 @@ inline Eigen::Isometry3d get_pose(const YAML::Node& n, const std::string& file,
   return T;
 }
 
-}  // namespace vgrasp::sim::yu
+}  // namespace vgrasp::world_model::yu

@@ -1,11 +1,11 @@
-// Formatting helpers for composing MJCF text. Private to sim/.
+// Formatting helpers for composing MJCF text. Private to world_model/.
 #pragma once
 
 #include <Eigen/Geometry>
 #include <cstdio>
 #include <string>
 
-namespace vgrasp::sim::mjcf {
+namespace vgrasp::world_model::mjcf {
 
 inline std::string num(double x) {
   char b[32];
@@ -23,4 +23,4 @@ inline std::string pose_attrs(const Eigen::Isometry3d& T) {
          "\"";
 }
 
-}  // namespace vgrasp::sim::mjcf
+}  // namespace vgrasp::world_model::mjcf

@@ -1,4 +1,4 @@
-#include "vgrasp/sim/arm_motion.h"
+#include "vgrasp/world_model/arm_motion.h"
 
 #include <mujoco/mujoco.h>
 
@@ -13,23 +13,24 @@
 
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/random.h"
-#include "vgrasp/sim/arm_kinematics.h"
-#include "vgrasp/sim/hand_frame.h"
+#include "vgrasp/world_model/arm_kinematics.h"
+#include "vgrasp/world_model/hand_frame.h"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-namespace vgrasp::sim {
+namespace vgrasp::world_model {
 
 struct ArmCollisionChecker::Impl {
   const mjModel* m;
   mjData* d;
   ArmAddresses a;
   std::vector<char> robot_geom;  // per geom: belongs to the Mico2 + KG-2
-  const World* world;
+  const SceneModel* world;
 };
 
-ArmCollisionChecker::ArmCollisionChecker(const World& world) : impl_(std::make_unique<Impl>()) {
+ArmCollisionChecker::ArmCollisionChecker(const SceneModel& world)
+    : impl_(std::make_unique<Impl>()) {
   Impl& I = *impl_;
   I.m = world.model();
   I.d = mj_makeData(I.m);
@@ -46,7 +47,7 @@ ArmCollisionChecker::ArmCollisionChecker(const World& world) : impl_(std::make_u
 
 ArmCollisionChecker::~ArmCollisionChecker() { mj_deleteData(impl_->d); }
 
-void ArmCollisionChecker::sync(const World& world) {
+void ArmCollisionChecker::sync(const SceneModel& world) {
   mj_copyData(impl_->d, impl_->m, world.data());
   // The hand is checked pre-shaped (hand_frame.h), as it travels to and along the approach,
   // whatever the fingers do in the world now (fully open after a release they splay 21 cm wide).
@@ -183,4 +184,4 @@ std::optional<JointPath> plan_joint_path(const ArmCollisionChecker& checker,
   return JointPath{w, true};
 }
 
-}  // namespace vgrasp::sim
+}  // namespace vgrasp::world_model

@@ -7,7 +7,7 @@
 
 #include "vgrasp/core/gripper.h"
 
-namespace vgrasp::sim {
+namespace vgrasp::world_model {
 
 // KG-2 geometry in its base frame (models/mico2_kg2/README.md): proximal axes 0.11482 m below the
 // base, two phalanges of 0.044 m: the fingertips of parallel fingers are 0.2028 m below the base.
@@ -39,4 +39,4 @@ inline Eigen::Isometry3d hand_base_pose(const Eigen::Isometry3d& T_world_hand,
   return T_world_hand * T_link6_hand(g).inverse();
 }
 
-}  // namespace vgrasp::sim
+}  // namespace vgrasp::world_model

@@ -1,0 +1,266 @@
+// `vgrasp experiment`: the paper's clearing experiments (§4.2-4.3) — stages of background x
+// cameras x detector, rounds of trials executed by the simulated (or the real) arm; writes the
+// trial log and Table 2 and prints the table. `vgrasp table2`: Table 2 again from a folder's logs.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "command.h"
+#include "vgrasp/bench/experiment.h"
+#include "vgrasp/core/atomic_file.h"
+#include "vgrasp/core/error.h"
+#include "vgrasp/sim/run_config.h"
+#include "vgrasp/sim/sim_round.h"
+#include "vgrasp/world_model/grasp_plan.h"
+#ifdef VGRASP_HAVE_ROS
+#include "vgrasp/hardware/hardware_backend.h"
+#endif
+
+namespace fs = std::filesystem;
+
+namespace vgrasp::cli {
+namespace {
+
+const std::string kScenes = (fs::path(VGRASP_SOURCE_DIR) / "scenes").string();
+
+// Table 2, the failure breakdown, written beside the logs and printed.
+void write_tables(const std::string& out) {
+  const auto summary = bench::summarise((fs::path(out) / "trials.jsonl").string(),
+                                        (fs::path(out) / "timings.jsonl").string());
+  const std::string md = bench::table2_markdown(summary);
+  const std::string failures = bench::failure_breakdown_markdown(summary);
+  write_file_atomic((fs::path(out) / "table2.md").string(), md);
+  write_file_atomic((fs::path(out) / "table2.csv").string(), bench::table2_csv(summary));
+  write_file_atomic((fs::path(out) / "failures.md").string(), failures);
+  std::printf("%s\n%s", md.c_str(), failures.c_str());
+}
+
+struct Stages {
+  std::vector<std::string> backgrounds{"steps"}, detectors{"vcloud", "gpd"};
+  std::vector<int> cameras{1};
+};
+
+Stages stage_lists(const Options& o) {
+  Stages s;
+  if (o.flag("--full")) {
+    s.backgrounds = {"steps", "pillars", "tabletop"};
+    s.cameras = {1, 2};
+    s.detectors = {"vcloud", "gpd"};
+  }
+  if (const auto v = o.list("--backgrounds")) s.backgrounds = *v;
+  if (const auto v = o.list("--detectors")) s.detectors = *v;
+  if (const auto v = o.numbers("--cameras")) {
+    s.cameras.clear();
+    for (double n : *v) {
+      if (n != 1 && n != 2)
+        throw Error("--cameras: expected 1, 2 or 1,2, got '" + *o.text("--cameras") + "'");
+      s.cameras.push_back(static_cast<int>(n));
+    }
+  }
+  return s;
+}
+
+bench::ExperimentParams experiment_params(const Options& o) {
+  bench::ExperimentParams p;
+  p.protocol = bench::protocol_from_name(o.text("--protocol").value_or("paper"));
+  p.rounds = static_cast<int>(o.integer("--rounds", 1, 1000).value_or(o.flag("--full") ? 10 : 2));
+  p.trials = static_cast<int>(o.integer("--trials", 1, 1000).value_or(10));
+  p.first_seed = o.seed("--seed").value_or(1000);
+  p.jobs = static_cast<int>(o.integer("--jobs", 1, 64).value_or(1));
+  p.skip_background = o.flag("--skip-background");
+  p.clearance = o.flag("--clearance");
+  p.scorer = o.text("--scorer").value_or("onnx");
+  p.oracle_k = static_cast<int>(o.integer("--oracle-k", 1, 1000).value_or(1));
+  p.validate();
+  return p;
+}
+
+// The configuration file's parameters, then the options that override them.
+sim::RunConfig run_config(const Options& o) {
+  sim::RunConfig rc;
+  if (const auto f = o.text("--config")) rc = sim::load_run_config(*f);
+  auto& cand = rc.detector.perception.candidates;
+  if (const auto n = o.integer("--candidates", 8, 1000000))
+    cand.num_candidates = static_cast<int>(*n);
+  if (o.flag("--clearance")) {
+    cand.approach_sweep = rc.motion.pregrasp;
+    cand.reject_background_closing = true;
+  }
+  if (const auto w = o.numbers("--weights")) {
+    if (w->size() != 4)
+      throw Error("--weights: expected four comma-separated numbers, got '" + *o.text("--weights") +
+                  "'");
+    rc.detector.weights = {(*w)[0], (*w)[1], (*w)[2], (*w)[3]};
+  }
+  rc.validate();
+  return rc;
+}
+
+int run(const Options& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // Everything is checked before the first trial runs.
+  const bench::ExperimentParams p = experiment_params(o);
+  const Stages lists = stage_lists(o);
+  const sim::RunConfig rc = run_config(o);
+  const std::string backend = o.text("--backend").value_or("sim");
+  if (backend != "sim" && backend != "hardware")
+    throw Error("--backend: expected sim or hardware, got '" + backend + "'");
+  const bool hardware = backend == "hardware";
+  if (hardware && p.scorer != "onnx")
+    throw Error("--scorer " + p.scorer +
+                ": oracles need simulation ground truth; the hardware backend has none");
+#ifdef VGRASP_HAVE_ROS
+  std::unique_ptr<hardware::HardwareConfig> hw;
+  if (hardware) {
+    const auto file = o.text("--hardware-config");
+    if (!file) throw Error("--backend hardware needs --hardware-config FILE");
+    hw = std::make_unique<hardware::HardwareConfig>(hardware::load_hardware_config(*file));
+    if (p.jobs != 1)
+      throw Error("--jobs: the hardware backend runs one round at a time (--jobs 1)");
+    const std::string name = world_model::load_scene(hw->scene).name;
+    for (const auto& b : lists.backgrounds)
+      if (b != name)
+        throw Error("--backgrounds: the set-up in " + *file + " is '" + name + "', not '" + b +
+                    "'");
+  }
+#else
+  if (hardware)
+    throw Error("--backend hardware: this build has no ROS1 support (run tools/setup.sh, rebuild)");
+#endif
+  std::vector<bench::StageSpec> stages;
+  for (const auto& b : lists.backgrounds) {
+    world_model::SceneConfig cfg = world_model::load_scene(sim::scene_file(kScenes, b));
+#ifdef VGRASP_HAVE_ROS
+    if (hw) cfg = world_model::load_scene(hw->scene);
+#endif
+    for (int c : lists.cameras) {
+      if (c > static_cast<int>(cfg.cameras.size()))
+        throw Error("--cameras: background '" + b + "' has " + std::to_string(cfg.cameras.size()) +
+                    " camera(s), not " + std::to_string(c));
+      for (const auto& d : lists.detectors) stages.push_back({b, c, detector_from_name(d)});
+    }
+    // The drop box must be reachable: IK of the release pose over it, before any trial.
+    const world_model::ObjectPool pool = world_model::load_pool(cfg.pool_file);
+    world_model::SceneModelOptions so;
+    so.num_objects = 0;
+    const world_model::SceneModel scene(cfg, pool, p.first_seed, so);
+    if (!world_model::drop_pose_reachable(scene, GripperGeometry{}, rc.execution))
+      throw input_error(sim::scene_file(kScenes, b), "box.center",
+                        "the arm cannot reach over the drop box from its base");
+  }
+  bench::DetectorSetup ds;
+  ds.model_path = o.text("--model").value_or(
+      (fs::path(VGRASP_SOURCE_DIR) / "models/classifier/lenet_15ch.onnx").string());
+  ds.params = rc.detector;
+  const std::string out = o.text("--out").value_or("results/experiment");
+  sim::SimRoundOptions so;
+  so.scenes_dir = kScenes;
+  so.noise = !o.flag("--no-noise");
+  so.completeness_height = o.number("--completeness-height", 0.01, 1.0).value_or(0.1);
+  so.diagnose = o.flag("--diagnose");
+  so.execution = rc.execution;
+  bench::RoundSourceFactory source = [so] { return std::make_unique<sim::SimRoundSource>(so); };
+#ifdef VGRASP_HAVE_ROS
+  std::unique_ptr<hardware::Operator> op;
+  if (hw) {
+    if (o.flag("--assume-yes")) {
+      std::fprintf(stderr, "vgrasp: --assume-yes: nobody confirms motions or judges attempts\n");
+      op = std::make_unique<hardware::ScriptedOperator>();
+    } else {
+      op = std::make_unique<hardware::TerminalOperator>();
+    }
+    const double h = so.completeness_height;
+    source = [&hw, &op, h] { return std::make_unique<hardware::HardwareRoundSource>(*hw, *op, h); };
+  }
+#endif
+  const int ran = bench::run_experiment(stages, p, bench::classifier_detectors(ds), source, out);
+  write_tables(out);
+  std::printf(
+      "\n%d stage(s) x %d round(s), protocol %s, seeds %llu..%llu; %d round(s) run now, the "
+      "rest from the log; %.0f s\nwrote %s/{trials.jsonl, timings.jsonl, table2.md, "
+      "table2.csv, failures.md}\n",
+      static_cast<int>(stages.size()), p.rounds, bench::protocol_name(p.protocol),
+      static_cast<unsigned long long>(p.first_seed),
+      static_cast<unsigned long long>(p.first_seed + p.rounds - 1), ran,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), out.c_str());
+  return 0;
+}
+
+int run_table2(const Options& o) {
+  write_tables(o.text("--out").value_or("results/experiment"));
+  return 0;
+}
+
+}  // namespace
+
+Option config_option() {
+  return {"--config", "FILE",
+          "parameters of the detector (candidates, filters, cost weights), the grasp motion and\n"
+          "the execution from a YAML file (scenes/configs/example.yaml); options given here\n"
+          "override it"};
+}
+
+const Command& experiment_command() {
+  static const Command c = {
+      "experiment",
+      "the paper's clearing experiments (§4.2-4.3): stages of background x cameras x\n"
+      "detector, rounds of trials executed by the simulated arm; writes the trial log and\n"
+      "Table 2 (Markdown, CSV) and prints the table",
+      {{"--backgrounds", "L", "steps,pillars,tabletop (default steps)"},
+       {"--cameras", "L", "1,2 (default 1)"},
+       {"--detectors", "L", "vcloud,gpd,gpd-heuristic (default vcloud,gpd)"},
+       {"--full", nullptr,
+        "the paper's 12 stages: all backgrounds x 1,2 cameras x vcloud,gpd, 10 rounds"},
+       {"--rounds", "K", "rounds per stage (paper: 10) (default 2; 10 with --full)"},
+       {"--trials", "T", "trials per round (paper: 10) (default 10)"},
+       {"--seed", "S", "round k uses seed S+k; evaluation seeds are >= 1000 (default 1000)"},
+       {"--protocol", "P",
+        "paper, thesis (until clear / 3 failures / 3 empty detections) or vgn (default paper)"},
+       {"--jobs", "J", "worker processes over rounds; the same log for any J (default 1)"},
+       config_option(),
+       {"--weights", "a,b,c,d",
+        "eq. 2 weights: visibility, classifier, manipulability, arm config\n"
+        "(paper §3.3: 0.4,0.4,0.1,0.1; must sum to 1)"},
+       {"--candidates", "N", "N of step IV, hand poses (paper §4.1: 2000)"},
+       {"--no-noise", nullptr, "ideal depth (no D435 noise model)"},
+       {"--completeness-height", "H", "top of the field volume for eq. 3, m (default 0.1)"},
+       {"--out", "DIR", "output folder (default results/experiment)"},
+       {"--model", "FILE.onnx", "the step VI classifier (default the shipped LeNet)"},
+       {"--scorer", "S",
+        "step VI: onnx (the shipped LeNet), or an oracle from the ground truth:\n"
+        "oracle-geometric (GPD's antipodal test on the true shapes) or oracle-physics (the\n"
+        "free KG-2 on a copy of the round, labelling in the detector's ranking until K pass);\n"
+        "in every record (default onnx)"},
+       {"--oracle-k", "K", "oracle-physics: positives to find per detection (default 1)"},
+       {"--diagnose", nullptr,
+        "label every executed grasp with the free hand and GPD's geometric test on the\n"
+        "ground truth (logged as label_physics / label_geometric; ~0.5 s each)"},
+       {"--skip-background", nullptr,
+        "step IV does not sample on the background (the empty field seen by the cameras).\n"
+        "Not the paper's method; logged in the round records (bench/TABLE2.md)"},
+       {"--clearance", nullptr,
+        "step IV also rejects hands whose approach from the pre-grasp pose (fingers, palm,\n"
+        "wrist) would hit a mapped point, or whose pads would close on the background; samples\n"
+        "off the background. Not the paper's method (core/hand_clearance.h); logged"},
+       {"--backend", "B",
+        "sim, or hardware: the real arm and cameras through ROS1 (hardware/README.md)"},
+       {"--hardware-config", "F",
+        "the hardware backend's YAML (driver, camera topics, calibration, limits)"},
+       {"--assume-yes", nullptr,
+        "answer the operator's questions with yes (dry runs against the stand-in driver only)"}},
+      "A killed run resumes: run the same command again (finished rounds are kept in\nDIR/rounds).",
+      run};
+  return c;
+}
+
+const Command& table2_command() {
+  static const Command c = {
+      "table2",
+      "Table 2 recomputed from an experiment folder's logs (--out DIR)",
+      {{"--out", "DIR", "the experiment folder (default results/experiment)"}},
+      "",
+      run_table2};
+  return c;
+}
+
+}  // namespace vgrasp::cli

@@ -1,0 +1,57 @@
+// The plan of one grasp attempt, solved before the arm moves (issue 5; DESIGN.md §4 "Planning"):
+// the grasp IK (either half turn) with its approach and lift lines (core/grasp_motion.h, as the
+// detector tested them), the release pose over the drop box, and the three joint-space transits
+// (start -> pre-grasp, lifted -> box, box -> start) against the scene as it is now. The simulated
+// and the real arm execute the same plan.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vgrasp/core/grasp_motion.h"
+#include "vgrasp/core/gripper.h"
+#include "vgrasp/core/kinematics.h"
+#include "vgrasp/world_model/arm_motion.h"
+#include "vgrasp/world_model/scene_model.h"
+
+namespace vgrasp::world_model {
+
+struct GraspPlanParams {
+  GraspMotion motion;         // the pre-grasp and lift lines
+  double drop_height = 0.08;  // m of the palm above the box rim (fingertips 2 cm above it)
+  PlannerParams planner;
+  // The motion is set once for detector and execution (the configuration's top-level `motion`).
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.number("drop_height", s.drop_height, 0.0, 0.5, "m of the palm above the box rim");
+    v.group("planner", s.planner);
+  }
+};
+
+struct GraspPlan {
+  std::string failure;  // non-empty: what could not be planned (a planning failure)
+  Eigen::Isometry3d T_grasp = Eigen::Isometry3d::Identity();  // hand pose realised by q_grasp
+  JointVector q_start = JointVector::Zero(), q_grasp = JointVector::Zero(),
+              q_drop = JointVector::Zero();
+  std::vector<JointVector> approach;  // pre-grasp ... grasp, along the approach line
+  std::vector<JointVector> lift;      // grasp ... lifted, straight up
+  JointPath to_pre, to_box, to_park;  // start -> pre-grasp, lifted -> box, box -> start
+};
+// Plans the grasp at T_world_hand from q_start against the scene's current state (objects where
+// they are; contacts with object `target` (1-based, 0 = none) ignored on the way to the box).
+GraspPlan plan_grasp(const SceneModel& scene, const Kinematics& kin,
+                     const Eigen::Isometry3d& T_world_hand, const JointVector& q_start, int target,
+                     uint64_t seed, const GraspPlanParams& p = {});
+
+// The four release poses over the drop box (hand frame: approach straight down, closing direction
+// at yaw 0, 90, 180, 270 degrees), the palm `drop_height` above the rim.
+std::array<Eigen::Isometry3d, 4> release_poses(const SceneModel& scene, double drop_height);
+
+// Whether the arm, from its current configuration, has an IK solution for the release pose over
+// the drop box (checked before an experiment starts).
+bool drop_pose_reachable(const SceneModel& scene, const GripperGeometry& g,
+                         const GraspPlanParams& p = {});
+
+}  // namespace vgrasp::world_model

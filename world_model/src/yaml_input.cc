@@ -1,0 +1,132 @@
+#include "vgrasp/world_model/yaml_input.h"
+
+#include <cmath>
+#include <filesystem>
+
+namespace vgrasp::world_model {
+
+YAML::Node load_yaml_map(const std::string& path, const std::string& what) {
+  if (!std::filesystem::exists(path)) throw input_error(path, "", what + " file not found");
+  YAML::Node n;
+  try {
+    n = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw input_error(path, "", "malformed YAML (" + std::string(e.what()) + ")");
+  }
+  if (!n.IsMap()) throw input_error(path, "", "expected a YAML map at the top level");
+  return n;
+}
+
+Error yaml_error(const std::string& file, const YAML::Node& n, const std::string& path,
+                 const std::string& what) {
+  const int line = n.Mark().line;
+  return input_error(line >= 0 ? file + ":" + std::to_string(line + 1) : file, path, what);
+}
+
+YamlFieldReader::YamlFieldReader(const YAML::Node& map, std::string file, std::string prefix)
+    : map_(map), file_(std::move(file)), prefix_(std::move(prefix)) {
+  if (!map_) return;
+  if (!map_.IsMap()) throw yaml_error(file_, map_, prefix_, "expected a map of parameters");
+  // yaml-cpp keeps both entries of a repeated key and answers lookups with the first: a repeated
+  // key would be silently ignored.
+  std::set<std::string> seen;
+  for (const auto& kv : map_) {
+    const std::string k = kv.first.as<std::string>();
+    if (!seen.insert(k).second)
+      throw yaml_error(file_, kv.first, field_path(prefix_, k.c_str()),
+                       "given twice (yaml would keep the first silently)");
+  }
+}
+
+YAML::Node YamlFieldReader::take(const char* name) {
+  names_.emplace_back(name);
+  if (!map_) return YAML::Node(YAML::NodeType::Undefined);
+  taken_.insert(name);
+  return map_[name];
+}
+
+void YamlFieldReader::number(const char* name, double& x, double lo, double hi, const char*) {
+  const YAML::Node n = take(name);
+  if (!n) return;
+  const std::string path = field_path(prefix_, name);
+  double v = 0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw yaml_error(file_, n, path, "expected a number");
+  }
+  if (!std::isfinite(v) || v < lo || v > hi)
+    throw yaml_error(file_, n, path,
+                     "expected a number in [" + format_number(lo) + ", " + format_number(hi) +
+                         "], got " + n.as<std::string>());
+  x = v;
+}
+
+void YamlFieldReader::integer(const char* name, int& x, int lo, int hi, const char*) {
+  const YAML::Node n = take(name);
+  if (!n) return;
+  const std::string path = field_path(prefix_, name);
+  long long v = 0;
+  try {
+    v = n.as<long long>();
+  } catch (const YAML::Exception&) {
+    throw yaml_error(file_, n, path, "expected an integer");
+  }
+  if (v < lo || v > hi)
+    throw yaml_error(file_, n, path,
+                     "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) +
+                         ", got " + n.as<std::string>());
+  x = static_cast<int>(v);
+}
+
+void YamlFieldReader::flag(const char* name, bool& x, const char*) {
+  const YAML::Node n = take(name);
+  if (!n) return;
+  try {
+    x = n.as<bool>();
+  } catch (const YAML::Exception&) {
+    throw yaml_error(file_, n, field_path(prefix_, name), "expected true or false");
+  }
+}
+
+void YamlFieldReader::vector3(const char* name, Eigen::Vector3d& x, double lo, double hi,
+                              const char*) {
+  const YAML::Node n = take(name);
+  if (!n) return;
+  const std::string path = field_path(prefix_, name);
+  const std::string expected =
+      "expected [x, y, z] in [" + format_number(lo) + ", " + format_number(hi) + "]";
+  if (!n.IsSequence() || n.size() != 3) throw yaml_error(file_, n, path, expected);
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) {
+    try {
+      v[i] = n[i].as<double>();
+    } catch (const YAML::Exception&) {
+      throw yaml_error(file_, n, path, expected);
+    }
+    if (!std::isfinite(v[i]) || v[i] < lo || v[i] > hi)
+      throw yaml_error(file_, n, path, expected + ", got " + n[i].as<std::string>());
+  }
+  x = v;
+}
+
+void YamlFieldReader::text(const char* name, std::string& x, const char*) {
+  const YAML::Node n = take(name);
+  if (!n) return;
+  if (!n.IsScalar()) throw yaml_error(file_, n, field_path(prefix_, name), "expected a string");
+  x = n.as<std::string>();
+}
+
+void YamlFieldReader::finish() const {
+  if (!map_) return;
+  for (const auto& kv : map_) {
+    const std::string k = kv.first.as<std::string>();
+    if (taken_.count(k)) continue;
+    std::string known;
+    for (const auto& n : names_) known += (known.empty() ? "" : ", ") + n;
+    throw yaml_error(file_, kv.first, field_path(prefix_, k.c_str()),
+                     "unknown key (expected one of " + known + ")");
+  }
+}
+
+}  // namespace vgrasp::world_model
