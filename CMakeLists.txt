@@ -56,7 +56,7 @@ endif()
 include(cmake/link_rooms.cmake)
 vgrasp_write_link_closures(${CMAKE_BINARY_DIR}/link_closures.txt
   vgrasp_core vgrasp_core_pcl vgrasp_bench vgrasp_world_model vgrasp_sim vgrasp_hardware vgrasp
-  test_core test_world test_hardware)
+  test_core test_protocol test_world test_hardware)
 if(TARGET vgrasp_hardware)
   vgrasp_link_closure(vgrasp_hardware hw_links)
   if("vgrasp_sim" IN_LIST hw_links)

@@ -37,6 +37,7 @@ set(simulator vgrasp_sim OpenGL::EGL OpenGL::OpenGL)
 rule(vgrasp_core forbid mujoco::mujoco vgrasp_world_model ${simulator} yaml-cpp)
 rule(vgrasp_bench forbid mujoco::mujoco vgrasp_world_model ${simulator})
 rule(test_core forbid mujoco::mujoco vgrasp_world_model ${simulator})
+rule(test_protocol forbid mujoco::mujoco vgrasp_world_model ${simulator})
 rule(vgrasp_world_model forbid ${simulator})
 rule(vgrasp_world_model require mujoco::mujoco vgrasp_core)
 # Controls: the walk sees through private dependencies of static libraries.

@@ -7,62 +7,35 @@
 // never remove ("closed on nothing" in the outcome's terms: no object between the fingers).
 //
 // usage: vgrasp_analyse_failures RESULTS_DIR   (e.g. results/table2)
-#include <mujoco/mujoco.h>
-
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
-#include <set>
 #include <string>
 
+#include "vgrasp/bench/trial_log.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/gripper.h"
 #include "vgrasp/sim/sim_round.h"
-#include "vgrasp/sim/world.h"
-#include "vgrasp/world_model/object_pool.h"
 #include "vgrasp/world_model/scene_config.h"
+#include "vgrasp/world_model/scene_model.h"
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 using namespace vgrasp;
+using world_model::BackgroundBlock;
 
 namespace {
 
-struct Box {
-  Eigen::Vector3d c, h;
-};
-
-std::vector<Box> background_blocks(const std::string& background, uint64_t seed) {
+// The round's background blocks, generated from its seed as the scene model does.
+std::vector<BackgroundBlock> blocks_of(const std::string& background, uint64_t seed) {
   const std::string scenes = (fs::path(VGRASP_SOURCE_DIR) / "scenes").string();
-  const world_model::SceneConfig cfg = world_model::load_scene(sim::scene_file(scenes, background));
-  const world_model::ObjectPool pool = world_model::load_pool(cfg.pool_file);
-  sim::WorldOptions wo;
-  wo.num_objects = 0;
-  wo.settle = false;
-  const sim::World w(cfg, pool, seed, wo);
-  const mjModel* m = w.model();
-  std::vector<Box> out;
-  for (int g = 0; g < m->ngeom; ++g) {
-    const char* n = mj_id2name(m, mjOBJ_GEOM, g);
-    if (!n || std::string(n).rfind("block_", 0) != 0) continue;
-    out.push_back(
-        {Eigen::Vector3d(m->geom_pos[3 * g], m->geom_pos[3 * g + 1], m->geom_pos[3 * g + 2]),
-         Eigen::Vector3d(m->geom_size[3 * g], m->geom_size[3 * g + 1], m->geom_size[3 * g + 2])});
-  }
-  return out;
-}
-
-Eigen::Vector3d vec(const json& j) {
-  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+  return world_model::background_blocks(
+      world_model::load_scene(sim::scene_file(scenes, background)), seed);
 }
 
 // Share of the closing region's sample points inside a block (2 mm margin).
-double background_share(const json& grasp, const std::vector<Box>& blocks,
+double background_share(const bench::GraspRecord& grasp, const std::vector<BackgroundBlock>& blocks,
                         const GripperGeometry& g) {
-  const Eigen::Vector3d p = vec(grasp.at("position")), a = vec(grasp.at("approach")),
-                        c = vec(grasp.at("closing"));
+  const Eigen::Vector3d p = grasp.position, a = grasp.approach, c = grasp.closing;
   const Eigen::Vector3d b = a.cross(c);
   int in = 0, n = 0;
   for (int i = 0; i < 6; ++i)
@@ -73,7 +46,7 @@ double background_share(const json& grasp, const std::vector<Box>& blocks,
                                   b * (g.height * ((k + 0.5) / 3 - 0.5));
         ++n;
         for (const auto& bx : blocks)
-          if (((q - bx.c).cwiseAbs() - bx.h).maxCoeff() < 0.002) {
+          if (((q - bx.center).cwiseAbs() - bx.half).maxCoeff() < 0.002) {
             ++in;
             break;
           }
@@ -90,8 +63,6 @@ int main(int argc, char** argv) {
   }
   try {
     const std::string path = (fs::path(argv[1]) / "trials.jsonl").string();
-    std::ifstream in(path);
-    if (!in) throw Error(path + ": cannot read the trial log");
     struct Row {
       int attempts = 0, failures = 0, failures_bg = 0, successes_bg = 0;
       std::map<std::string, std::pair<int, int>> by_outcome;  // outcome -> (all, background)
@@ -99,37 +70,33 @@ int main(int argc, char** argv) {
     std::map<std::string, Row> rows;
     std::vector<std::string> order;
     std::map<std::string, uint64_t> seed_of;  // stage id + round -> seed
-    std::map<std::pair<std::string, uint64_t>, std::vector<Box>> cache;
+    std::map<std::pair<std::string, uint64_t>, std::vector<BackgroundBlock>> cache;
     const GripperGeometry g;
-    std::string line;
-    int ln = 0;
-    while (std::getline(in, line)) {
-      ++ln;
-      if (line.empty()) continue;
-      const json j = json::parse(line);
-      const json& s = j.at("stage");
-      const std::string bg = s.at("background");
-      const std::string id = bg + "-" + std::to_string(s.at("cameras").get<int>()) + "cam-" +
-                             s.at("detector").get<std::string>();
-      const std::string key = id + "#" + std::to_string(j.at("round").get<int>());
-      if (j.at("event") == "round") {
-        seed_of[key] = j.at("seed").get<uint64_t>();
+    for (const bench::TrialRecord& r : bench::read_trial_log(path)) {
+      const std::string id = r.stage.id();
+      const std::string key = id + "#" + std::to_string(r.round);
+      if (r.event == bench::TrialEvent::Round) {
+        seed_of[key] = r.seed;
         if (!rows.count(id)) order.push_back(id);
         rows[id];
         continue;
       }
-      if (j.at("event") != "attempt") continue;
+      if (r.event != bench::TrialEvent::Attempt) continue;
+      if (!seed_of.count(key)) throw Error(path + ": an attempt of " + key + " before its round");
       const uint64_t seed = seed_of.at(key);
-      auto& blocks = cache[{bg, seed}];
-      if (blocks.empty()) blocks = background_blocks(bg, seed);
-      const bool on_bg = background_share(j.at("grasp"), blocks, g) >= 0.05;
-      Row& r = rows[id];
-      ++r.attempts;
-      const bool ok = j.at("success").get<bool>();
-      r.failures += !ok;
-      r.failures_bg += !ok && on_bg;
-      r.successes_bg += ok && on_bg;
-      auto& o = r.by_outcome[j.at("outcome").get<std::string>()];
+      auto it = cache.find({r.stage.background, seed});
+      if (it == cache.end())
+        it = cache
+                 .emplace(std::make_pair(r.stage.background, seed),
+                          blocks_of(r.stage.background, seed))
+                 .first;
+      const bool on_bg = background_share(*r.grasp, it->second, g) >= 0.05;
+      Row& row = rows[id];
+      ++row.attempts;
+      row.failures += !r.success;
+      row.failures_bg += !r.success && on_bg;
+      row.successes_bg += r.success && on_bg;
+      auto& o = row.by_outcome[r.outcome];
       ++o.first;
       o.second += on_bg;
     }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <thread>
 
 #include "vgrasp/core/background.h"
@@ -68,49 +69,22 @@ HandCheck check_hand(const std::vector<Eigen::Vector3f>& pts, const GripperGeome
   return h;
 }
 
-std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const OccupancyMap& map,
-                                                const std::vector<Eigen::Vector3d>& views,
-                                                const GripperGeometry& g, const CandidateParams& p,
-                                                Rng& rng, CandidateStats* stats,
-                                                std::vector<Eigen::Vector3f>* normals_out) {
-  if (p.num_orientations <= 0 || p.num_finger_placements <= 0)
-    throw Error("candidates: num_orientations and num_finger_placements must be positive");
-  if (p.reject_background_closing && !p.background)
-    throw Error("candidates: reject_background_closing needs the background model");
-  if (p.approach_sweep < 0 || p.max_closing_gap < 0)
-    throw Error("candidates: approach_sweep and max_closing_gap must be >= 0 (0: off)");
-  if (p.samples() <= 0)
-    throw Error("candidates: num_candidates (N, hand poses) must be at least num_orientations (" +
-                std::to_string(p.num_orientations) + "), got " + std::to_string(p.num_candidates));
-  CandidateStats st;
-  std::vector<GraspCandidate> out;
-  if (cloud.size() == 0) {
-    if (stats) *stats = st;
-    return out;
-  }
-  const auto t0 = clk::now();
-  const auto& P = cloud.points;
-  const PointGrid grid(P, map.workspace(), std::max(p.nn_radius, p.normals_radius));
+namespace {
 
-  // Points a sample may be drawn from: above the table plane, off the background.
-  std::vector<uint32_t> eligible;
-  for (uint32_t i = 0; i < P.size(); ++i)
-    if (P[i].z() > p.min_sample_height && !(p.background && p.background->near(P[i])))
-      eligible.push_back(i);
-
-  // Normals for every point (the grasp images use them too).
-  const double half_ap = g.max_aperture / 2;
-  const double reach =
-      std::hypot(g.depth + p.palm_thickness + g.init_bite, half_ap + g.finger_width) + 0.005;
-  std::vector<uint32_t> todo(P.size());
-  for (uint32_t i = 0; i < P.size(); ++i) todo[i] = i;
+// Step IV's first part: a unit normal for every point (PCA over normals_radius), oriented
+// outwards — towards the side the map knows to be free, else towards the cameras. Zero where
+// there are fewer than 5 neighbours. The grasp images use them too.
+std::vector<Eigen::Vector3f> estimate_normals(const std::vector<Eigen::Vector3f>& P,
+                                              const PointGrid& grid, const OccupancyMap& map,
+                                              const std::vector<Eigen::Vector3d>& views,
+                                              const CandidateParams& p) {
   std::vector<Eigen::Vector3f> normal(P.size(), Eigen::Vector3f::Zero());
   const float step2r = static_cast<float>(2 * map.resolution());
   Eigen::Vector3f view_mean = Eigen::Vector3f::Zero();
   for (const auto& v : views) view_mean += v.cast<float>();
   if (!views.empty()) view_mean /= static_cast<float>(views.size());
-  parallel_for(static_cast<int>(todo.size()), p.threads, [&](int k) {
-    const uint32_t i = todo[k];
+  parallel_for(static_cast<int>(P.size()), p.threads, [&](int k) {
+    const uint32_t i = static_cast<uint32_t>(k);
     Eigen::Vector3f mean = Eigen::Vector3f::Zero();
     Eigen::Matrix3f C = Eigen::Matrix3f::Zero();
     int cnt = 0;
@@ -125,7 +99,6 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> es;
     es.computeDirect(C);
     Eigen::Vector3f nrm = es.eigenvectors().col(0);  // smallest variance
-    // Outwards = towards the side the map knows to be free; else towards the cameras.
     const auto out_state = map.state(P[i] + step2r * nrm),
                in_state = map.state(P[i] - step2r * nrm);
     const bool flip =
@@ -133,15 +106,22 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
         (in_state == out_state && nrm.dot(view_mean - P[i]) < 0.f);
     normal[i] = flip ? -nrm : nrm;
   });
-  const auto t1 = clk::now();
+  return normal;
+}
 
-  // Samples: uniform without replacement, drawn one at a time until N / orientations of them have
-  // a usable Darboux frame (the normal and curvature axis from the normals within nn_radius), so
-  // that exactly N hand poses are evaluated.
-  struct Sample {
-    uint32_t point;
-    Eigen::Vector3d normal, axis;
-  };
+// A sample point with its Darboux frame: the normal and the curvature axis.
+struct Sample {
+  uint32_t point;
+  Eigen::Vector3d normal, axis;
+};
+
+// Samples: uniform without replacement, drawn one at a time until N / orientations of them have
+// a usable Darboux frame (the normal and curvature axis from the normals within nn_radius), so
+// that exactly N hand poses are evaluated.
+std::vector<Sample> draw_samples(const std::vector<Eigen::Vector3f>& P,
+                                 std::vector<uint32_t> eligible,
+                                 const std::vector<Eigen::Vector3f>& normal, const PointGrid& grid,
+                                 const CandidateParams& p, Rng& rng, CandidateStats& st) {
   std::vector<Sample> samples;
   const int want = p.samples();
   samples.reserve(static_cast<size_t>(want));
@@ -166,114 +146,186 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
     // Smallest: the curvature axis.
     samples.push_back({eligible[i], nrm, es.eigenvectors().col(0).cast<double>()});
   }
-  const int n = static_cast<int>(samples.size());
+  return samples;
+}
 
-  // Hand search per sample.
+// Where the hand sits in one orientation (GPD's hand search): x_b the fingertips' offset along
+// the approach, c0 the lateral offset, `best` the closing region there.
+struct Placement {
+  double x_b = 0, c0 = 0;
+  HandCheck best;
+};
+
+// Fingertips start init_bite past the sample; try lateral placements, keep the middle valid one;
+// deepen while collision-free (GPD deepen_hand); centre the fingers on what lies between them if
+// that stays free. nullopt: no collision-free placement with enough closing points.
+std::optional<Placement> place_hand(const std::vector<Eigen::Vector3f>& hand_pts,
+                                    const GripperGeometry& g, const CandidateParams& p) {
+  auto check = [&](double x0, double c0) {
+    return check_hand(hand_pts, g, p.palm_thickness, x0, c0);
+  };
+  auto usable = [&](const HandCheck& h) {
+    return !h.collides && h.closing >= p.min_closing_points;
+  };
+  const double half_ap = g.max_aperture / 2;
+  Placement pl;
+  pl.x_b = g.init_bite - g.depth;
+  std::vector<double> valid;
+  for (int k = 0; k < p.num_finger_placements; ++k) {
+    const double c0 = p.num_finger_placements == 1
+                          ? 0.0
+                          : (-half_ap + g.max_aperture * (k + 0.5) / p.num_finger_placements);
+    if (usable(check(pl.x_b, c0))) valid.push_back(c0);
+  }
+  if (valid.empty()) return std::nullopt;
+  pl.c0 = valid[valid.size() / 2];
+  pl.best = check(pl.x_b, pl.c0);
+  while (pl.x_b + p.deepen_step <= g.init_bite) {
+    const HandCheck h = check(pl.x_b + p.deepen_step, pl.c0);
+    if (!usable(h)) break;
+    pl.x_b += p.deepen_step;
+    pl.best = h;
+  }
+  const double shift = 0.5 * (pl.best.y_min + pl.best.y_max);
+  const HandCheck centred = check(pl.x_b, pl.c0 + shift);
+  if (usable(centred)) {
+    pl.c0 += shift;
+    pl.best = centred;
+  }
+  return pl;
+}
+
+// GPD's geometric label (antipodal.cpp, thesis §3.1.5): points within `antipodal_band` of each
+// extreme of the closing region whose normals lie inside the friction cone about the closing
+// direction, at least `antipodal_min_points` on each side.
+bool antipodal(const std::vector<Eigen::Vector3f>& hand_pts,
+               const std::vector<uint32_t>& local_index, const std::vector<Eigen::Vector3f>& normal,
+               const HandCheck& best, const Eigen::Vector3d& closing, const GripperGeometry& g,
+               const CandidateParams& p) {
+  const double half_ap = g.max_aperture / 2;
+  const float cos_cone = static_cast<float>(std::cos(p.friction_cone));
+  const Eigen::Vector3f yf = closing.cast<float>();
+  int left = 0, right = 0;
+  for (size_t k = 0; k < hand_pts.size(); ++k) {
+    const auto& q = hand_pts[k];
+    if (q.x() < 0 || q.x() > g.depth || std::fabs(q.y()) >= half_ap ||
+        std::fabs(q.z()) > g.height / 2)
+      continue;
+    const Eigen::Vector3f& nq = normal[local_index[k]];
+    if (q.y() <= best.y_min + p.antipodal_band && nq.dot(-yf) > cos_cone) ++left;
+    if (q.y() >= best.y_max - p.antipodal_band && nq.dot(yf) > cos_cone) ++right;
+  }
+  return left >= p.antipodal_min_points && right >= p.antipodal_min_points;
+}
+
+// The hands of one sample over GPD's orientations (-90° in steps of 180° / num_orientations
+// about the curvature axis); `cleared_away` counts those issue 13's clearance tests removed.
+std::vector<GraspCandidate> search_hands(const Sample& sample, int si,
+                                         const std::vector<Eigen::Vector3f>& P,
+                                         const std::vector<Eigen::Vector3f>& normal,
+                                         const PointGrid& grid, const GripperGeometry& g,
+                                         const CandidateParams& p, int& cleared_away) {
+  std::vector<GraspCandidate> out;
+  const double half_ap = g.max_aperture / 2;
+  const double reach =
+      std::hypot(g.depth + p.palm_thickness + g.init_bite, half_ap + g.finger_width) + 0.005;
+  const Eigen::Vector3f s = P[sample.point];
+  const Eigen::Vector3d nrm = sample.normal, axis = sample.axis;
+  const Eigen::Vector3d binormal = axis.cross(nrm).normalized();
+  // Points of the slab |(q - s) . axis| <= height / 2 within reach, in (-normal, binormal, axis).
+  std::vector<Eigen::Vector3f> local;
+  std::vector<uint32_t> local_index;
+  grid.slab(s, static_cast<float>(reach), axis.cast<float>(), static_cast<float>(g.height / 2),
+            [&](uint32_t j) {
+              const Eigen::Vector3d d = (P[j] - s).cast<double>();
+              local.emplace_back(static_cast<float>(-d.dot(nrm)),
+                                 static_cast<float>(d.dot(binormal)),
+                                 static_cast<float>(d.dot(axis)));
+              local_index.push_back(j);
+            });
+  std::vector<Eigen::Vector3f> hand_pts(local.size());
+  for (int oi = 0; oi < p.num_orientations; ++oi) {
+    const double th = -M_PI / 2 + M_PI * oi / p.num_orientations;
+    const double c = std::cos(th), sn = std::sin(th);
+    // Hand x (approach) and y (closing) in the (-normal, binormal) plane, z along the axis. The
+    // points in this orientation's hand axes, relative to the sample; placements only shift them
+    // (x0 along the approach, c0 sideways), so they are rotated once.
+    for (size_t k = 0; k < local.size(); ++k) {
+      const auto& q = local[k];
+      hand_pts[k] = Eigen::Vector3f(static_cast<float>(c * q.x() + sn * q.y()),
+                                    static_cast<float>(-sn * q.x() + c * q.y()), q.z());
+    }
+    const std::optional<Placement> pl = place_hand(hand_pts, g, p);
+    if (!pl) continue;
+    const double width = pl->best.y_max - pl->best.y_min;
+    if (width < p.min_width) continue;
+    GraspCandidate gc;
+    const Eigen::Vector3d ax = c * (-nrm) + sn * binormal;   // approach
+    const Eigen::Vector3d ay = -sn * (-nrm) + c * binormal;  // closing
+    gc.antipodal = antipodal(hand_pts, local_index, normal, pl->best, ay, g, p);
+    gc.T_world_hand.linear().col(0) = ax;
+    gc.T_world_hand.linear().col(1) = ay;
+    gc.T_world_hand.linear().col(2) = ax.cross(ay);
+    gc.T_world_hand.translation() = s.cast<double>() + pl->x_b * ax + pl->c0 * ay;
+    gc.sample = s.cast<double>();
+    gc.width = width;
+    gc.closing_points = pl->best.closing;
+    gc.sample_index = si;
+    gc.orientation = oi;
+    if (p.clearance_tests()) {
+      const HandClearance hc = hand_clearance(grid, gc, g, p.palm_thickness, p.approach_sweep,
+                                              p.reject_background_closing ? p.background : nullptr);
+      if ((p.approach_sweep > 0 && hc.approach_blocked) ||
+          (p.max_closing_gap > 0 && hc.closing_gap > p.max_closing_gap) ||
+          hc.closing_on_background > 0) {
+        ++cleared_away;
+        continue;
+      }
+    }
+    out.push_back(gc);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const OccupancyMap& map,
+                                                const std::vector<Eigen::Vector3d>& views,
+                                                const GripperGeometry& g, const CandidateParams& p,
+                                                Rng& rng, CandidateStats* stats,
+                                                std::vector<Eigen::Vector3f>* normals_out) {
+  if (p.num_orientations <= 0 || p.num_finger_placements <= 0)
+    throw Error("candidates: num_orientations and num_finger_placements must be positive");
+  if (p.reject_background_closing && !p.background)
+    throw Error("candidates: reject_background_closing needs the background model");
+  if (p.approach_sweep < 0 || p.max_closing_gap < 0)
+    throw Error("candidates: approach_sweep and max_closing_gap must be >= 0 (0: off)");
+  if (p.samples() <= 0)
+    throw Error("candidates: num_candidates (N, hand poses) must be at least num_orientations (" +
+                std::to_string(p.num_orientations) + "), got " + std::to_string(p.num_candidates));
+  CandidateStats st;
+  std::vector<GraspCandidate> out;
+  if (cloud.size() == 0) {
+    if (stats) *stats = st;
+    return out;
+  }
+  const auto t0 = clk::now();
+  const auto& P = cloud.points;
+  const PointGrid grid(P, map.workspace(), std::max(p.nn_radius, p.normals_radius));
+  // Points a sample may be drawn from: above the table plane, off the background.
+  std::vector<uint32_t> eligible;
+  for (uint32_t i = 0; i < P.size(); ++i)
+    if (P[i].z() > p.min_sample_height && !(p.background && p.background->near(P[i])))
+      eligible.push_back(i);
+  std::vector<Eigen::Vector3f> normal = estimate_normals(P, grid, map, views, p);
+  const auto t1 = clk::now();
+  const std::vector<Sample> samples =
+      draw_samples(P, std::move(eligible), normal, grid, p, rng, st);
+  const int n = static_cast<int>(samples.size());
   std::vector<std::vector<GraspCandidate>> per_sample(static_cast<size_t>(n));
   std::vector<int> cleared_away(static_cast<size_t>(n), 0);
   parallel_for(n, p.threads, [&](int si) {
-    const Eigen::Vector3f s = P[samples[si].point];
-    const Eigen::Vector3d nrm = samples[si].normal, axis = samples[si].axis;
-    const Eigen::Vector3d binormal = axis.cross(nrm).normalized();
-    // Points of the slab |(q - s) . axis| <= height / 2 within reach, in (-normal, binormal, axis).
-    std::vector<Eigen::Vector3f> local;
-    std::vector<uint32_t> local_index;
-    grid.slab(s, static_cast<float>(reach), axis.cast<float>(), static_cast<float>(g.height / 2),
-              [&](uint32_t j) {
-                const Eigen::Vector3d d = (P[j] - s).cast<double>();
-                local.emplace_back(static_cast<float>(-d.dot(nrm)),
-                                   static_cast<float>(d.dot(binormal)),
-                                   static_cast<float>(d.dot(axis)));
-                local_index.push_back(j);
-              });
-    std::vector<Eigen::Vector3f> hand_pts(local.size());
-    for (int oi = 0; oi < p.num_orientations; ++oi) {
-      // GPD: orientations from -90° in steps of 180° / num_orientations about the curvature axis.
-      const double th = -M_PI / 2 + M_PI * oi / p.num_orientations;
-      const double c = std::cos(th), sn = std::sin(th);
-      // Hand x (approach) and y (closing) in the (-normal, binormal) plane, z along the axis.
-      // The points in this orientation's hand axes, relative to the sample; placements only
-      // shift them (x0 along the approach, c0 sideways), so they are rotated once.
-      for (size_t k = 0; k < local.size(); ++k) {
-        const auto& q = local[k];
-        hand_pts[k] = Eigen::Vector3f(static_cast<float>(c * q.x() + sn * q.y()),
-                                      static_cast<float>(-sn * q.x() + c * q.y()), q.z());
-      }
-      auto check = [&](double x0, double c0) {
-        return check_hand(hand_pts, g, p.palm_thickness, x0, c0);
-      };
-      // Fingertips start init_bite past the sample; try lateral placements; keep the middle valid.
-      double x_b = g.init_bite - g.depth;
-      std::vector<double> valid;
-      for (int k = 0; k < p.num_finger_placements; ++k) {
-        const double c0 = p.num_finger_placements == 1
-                              ? 0.0
-                              : (-half_ap + g.max_aperture * (k + 0.5) / p.num_finger_placements);
-        const HandCheck h = check(x_b, c0);
-        if (!h.collides && h.closing >= p.min_closing_points) valid.push_back(c0);
-      }
-      if (valid.empty()) continue;
-      double c0 = valid[valid.size() / 2];
-      // Deepen: push the hand forward while it stays collision-free (GPD deepen_hand).
-      HandCheck best = check(x_b, c0);
-      while (x_b + p.deepen_step <= g.init_bite) {
-        const HandCheck h = check(x_b + p.deepen_step, c0);
-        if (h.collides || h.closing < p.min_closing_points) break;
-        x_b += p.deepen_step;
-        best = h;
-      }
-      // Centre the fingers on what lies between them, if that stays free.
-      const double shift = 0.5 * (best.y_min + best.y_max);
-      const HandCheck centred = check(x_b, c0 + shift);
-      if (!centred.collides && centred.closing >= p.min_closing_points) {
-        c0 += shift;
-        best = centred;
-      }
-      const double width = best.y_max - best.y_min;
-      if (width < p.min_width) continue;
-      GraspCandidate gc;
-      const Eigen::Vector3d ax = c * (-nrm) + sn * binormal;   // approach
-      const Eigen::Vector3d ay = -sn * (-nrm) + c * binormal;  // closing
-      // GPD's geometric label (antipodal.cpp, thesis §3.1.5): points within `antipodal_band` of
-      // each extreme of the closing region whose normals lie inside the friction cone about the
-      // closing direction, at least `antipodal_min_points` on each side.
-      {
-        const float cos_cone = static_cast<float>(std::cos(p.friction_cone));
-        const Eigen::Vector3f yf = ay.cast<float>();
-        int left = 0, right = 0;
-        for (size_t k = 0; k < hand_pts.size(); ++k) {
-          const auto& q = hand_pts[k];
-          if (q.x() < 0 || q.x() > g.depth || std::fabs(q.y()) >= half_ap ||
-              std::fabs(q.z()) > g.height / 2)
-            continue;
-          const Eigen::Vector3f& nq = normal[local_index[k]];
-          if (q.y() <= best.y_min + p.antipodal_band && nq.dot(-yf) > cos_cone) ++left;
-          if (q.y() >= best.y_max - p.antipodal_band && nq.dot(yf) > cos_cone) ++right;
-        }
-        gc.antipodal = left >= p.antipodal_min_points && right >= p.antipodal_min_points;
-      }
-      gc.T_world_hand.linear().col(0) = ax;
-      gc.T_world_hand.linear().col(1) = ay;
-      gc.T_world_hand.linear().col(2) = ax.cross(ay);
-      gc.T_world_hand.translation() = s.cast<double>() + x_b * ax + c0 * ay;
-      gc.sample = s.cast<double>();
-      gc.width = width;
-      gc.closing_points = best.closing;
-      gc.sample_index = si;
-      gc.orientation = oi;
-      if (p.clearance_tests()) {
-        const HandClearance hc =
-            hand_clearance(grid, gc, g, p.palm_thickness, p.approach_sweep,
-                           p.reject_background_closing ? p.background : nullptr);
-        if ((p.approach_sweep > 0 && hc.approach_blocked) ||
-            (p.max_closing_gap > 0 && hc.closing_gap > p.max_closing_gap) ||
-            hc.closing_on_background > 0) {
-          ++cleared_away[si];
-          continue;
-        }
-      }
-      per_sample[si].push_back(gc);
-    }
+    per_sample[si] = search_hands(samples[si], si, P, normal, grid, g, p, cleared_away[si]);
   });
   for (auto& v : per_sample) out.insert(out.end(), v.begin(), v.end());
   st.frames_estimated = n;

@@ -48,171 +48,45 @@ Detector::Detector(DetectorKind kind, const DetectorParams& p, const GraspScorer
   p_.validate();
 }
 
-Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& kin,
-                           const JointVector& current, Rng& rng,
-                           const DetectionContext& ctx) const {
-  const auto t0 = clk::now();
-  const GraspScorer& scorer = ctx.scorer ? *ctx.scorer : scorer_;
-  Detection out;
-  DetectionStages& st = out.stages;
-  st.scorer = scorer.name();
-  PerceptionParams pp = p_.perception;
-  pp.candidates.background = ctx.background;
-  PerceptionResult res = perceive(frames, pp, rng);
-  out.perception = res.report;
-  st.seconds_perception = since(t0);
-  st.poses = res.report.poses;
-  st.candidates = static_cast<int>(res.candidates.size());
-  {
-    const FilterReport& f = res.report.filters;
-    st.after_keypoints =
-        pp.apply_visibility_filters
-            ? f.input - f.removed_palm_not_visible - f.removed_palm_too_close - f.removed_finger
-            : st.candidates;
+namespace {
+
+// Steps VI and VII of one detection, on the candidates steps I-V left (paper §2.1, Fig. 3): the
+// scorer, the feasibility test, the detector's ranking and the choice, with the counts and
+// timings of each.
+class Selection {
+ public:
+  Selection(DetectorKind kind, const DetectorParams& p, const Kinematics& kin,
+            const JointVector& current, const GraspScorer& scorer, const PerceptionResult& res,
+            Detection& out, clk::time_point t0)
+      : kind_(kind),
+        p_(p),
+        g_(p.perception.gripper),
+        kin_(kin),
+        current_(current),
+        scorer_(scorer),
+        res_(res),
+        out_(out),
+        st_(out.stages),
+        t0_(t0) {}
+
+  Detection finish(const char* lost) {
+    st_.lost_at = lost;
+    st_.seconds_total = since(t0_);
+    return out_;
   }
-  st.after_filters = static_cast<int>(res.survivors.size());
-  auto finish = [&](const char* lost) {
-    st.lost_at = lost;
-    st.seconds_total = since(t0);
-    return out;
-  };
-  if (res.candidates.empty()) return finish("candidates");
-  if (res.survivors.empty()) return finish("visibility filters");
 
-  const GripperGeometry& g = p_.perception.gripper;
-  // Step VII's feasibility: fingertips above the table, IK of grasp and pre-grasp away from the
-  // joint limits.
-  auto feasible = [&](const GraspCandidate& c) -> std::optional<GraspIk> {
-    for (double side : {-0.5, 0.5}) {
-      const Eigen::Vector3d tip =
-          c.T_world_hand * Eigen::Vector3d(g.depth, side * g.max_aperture, 0);
-      if (tip.z() < p_.min_tip_height) return std::nullopt;
-    }
-    // The executor comes in along the approach from the pre-grasp pose and lifts straight up
-    // after closing (grasp_motion.h): the detector asks what the planner will ask.
-    GraspReach r = reach_grasp(kin, c.T_world_hand, current, p_.motion, p_.joint_limit_margin);
-    if (!r.grasp) return std::nullopt;
-    return std::optional<GraspIk>(r.grasp->ik);
-  };
-  // feasible() of every candidate, in order; on the pipeline's threads when the kinematics allow
-  // (each candidate's answer depends on it alone, so the split does not change it).
-  auto feasible_all = [&](const std::vector<GraspCandidate>& cs) {
-    std::vector<std::optional<GraspIk>> out(cs.size());
-    const int n = static_cast<int>(cs.size());
-    const int nt =
-        kin.concurrent() ? std::max(1, std::min(p_.perception.candidates.threads, n / 4)) : 1;
-    if (nt <= 1) {
-      for (int i = 0; i < n; ++i) out[i] = feasible(cs[i]);
-      return out;
-    }
-    std::vector<std::thread> pool;
-    for (int k = 0; k < nt; ++k)
-      pool.emplace_back([&, k] {
-        for (int i = n * k / nt; i < n * (k + 1) / nt; ++i) out[i] = feasible(cs[i]);
-      });
-    for (auto& th : pool) th.join();
-    return out;
-  };
-  // The detector's ranking values of reachable candidates (eq. 2 for vcloud, the thesis heuristic,
-  // or the score alone for gpd); higher is better.
-  auto rank = [&](const std::vector<GraspCandidate>& c, const std::vector<GraspIk>& iks,
-                  std::vector<CostTerms>& terms) {
-    terms.assign(c.size(), CostTerms{});
-    std::vector<double> value(c.size());
-    if (kind_ == DetectorKind::VCloud) {
-      for (size_t i = 0; i < c.size(); ++i) {
-        const Eigen::Vector3d approach = iks[i].T_world_hand.linear().col(0);
-        terms[i] = {c[i].visibility, c[i].score,
-                    directional_manipulability(kin.jacobian(iks[i].q), approach),
-                    arm_config_similarity(iks[i].q, current)};
-      }
-      value = cost_function(terms, p_.weights);
-    } else if (kind_ == DetectorKind::GpdHeuristic) {
-      std::vector<HeuristicTerms> h(c.size());
-      for (size_t i = 0; i < c.size(); ++i)
-        h[i] = {c[i].centre(g).z(), iks[i].T_world_hand.linear()(2, 0), c[i].width,
-                joint_distance(iks[i].q, current)};
-      value = thesis_heuristic(h, p_.heuristic);
-    } else {
-      for (size_t i = 0; i < c.size(); ++i) {
-        value[i] = c[i].score;
-        terms[i] = {c[i].visibility, c[i].score, 0, 0};
-      }
-    }
-    return value;
-  };
-  auto select = [&](const GraspCandidate& c, const GraspIk& ik, double value, CostTerms terms) {
-    SelectedGrasp s;
-    s.candidate = c;
-    s.candidate.T_world_hand = ik.T_world_hand;
-    s.q = ik.q;
-    s.value = value;
-    s.terms = terms;
-    out.best = s;
-  };
-  auto note_scoring = [&](const ScorerStats& ss, double seconds) {
-    st.scored = ss.scored;
-    st.seconds_images = ss.seconds_images;
-    st.seconds_classifier = ss.seconds_images > 0 ? ss.seconds_scoring : seconds;
-  };
-  // The reachable ones of `cs`, in order, with their IK.
-  auto reachable_of = [&](const std::vector<GraspCandidate>& cs, std::vector<GraspCandidate>& ok,
-                          std::vector<GraspIk>& iks) {
-    const auto all = feasible_all(cs);
-    for (size_t i = 0; i < all.size(); ++i)
-      if (all[i]) {
-        ok.push_back(cs[i]);
-        iks.push_back(*all[i]);
-      }
-  };
-  // The ones scoring > 0 (paper §2.1 VI), in order, carrying their score.
-  auto positives_of = [](const std::vector<GraspCandidate>& c, const std::vector<GraspIk>& iks,
-                         const std::vector<float>& scores, std::vector<GraspCandidate>& good,
-                         std::vector<GraspIk>& good_iks) {
-    for (size_t i = 0; i < c.size(); ++i)
-      if (scores[i] > 0.f) {
-        good.push_back(c[i]);
-        good.back().score = scores[i];
-        good_iks.push_back(iks[i]);
-      }
-  };
-  // The detector's ranking over `c`; the first maximum is selected (ties keep the given order).
-  auto choose = [&](const std::vector<GraspCandidate>& c, const std::vector<GraspIk>& iks) {
-    std::vector<CostTerms> terms;
-    const std::vector<double> v = rank(c, iks, terms);
-    const size_t b = static_cast<size_t>(std::max_element(v.begin(), v.end()) - v.begin());
-    select(c[b], iks[b], v[b], terms[b]);
-  };
-  // Step VI on reachable candidates (with their IK), then the choice among the positive ones.
-  auto score_and_choose = [&](const std::vector<GraspCandidate>& c,
-                              const std::vector<GraspIk>& iks) {
-    auto t = clk::now();
-    ScorerStats ss;
-    const std::vector<float> scores = scorer.score(c, res, &ss);
-    note_scoring(ss, since(t));
-    t = clk::now();
-    std::vector<GraspCandidate> good;
-    std::vector<GraspIk> good_iks;
-    positives_of(c, iks, scores, good, good_iks);
-    st.classified_good = static_cast<int>(good.size());
-    if (good.empty()) return finish("classifier");
-    choose(good, good_iks);  // ties (all gpd scores equal) keep the given order
-    st.seconds_selection += since(t);
-    return finish("");
-  };
-
-  if (scorer.max_positives() > 0) {
-    // A costly scorer (the physics oracle): reachability first, then the survivors are scored in
-    // the detector's ranking without its score term, until the scorer has K positives; the
-    // ranking then chooses among those.
+  // A costly scorer (the physics oracle): reachability first, then the survivors are scored in
+  // the detector's ranking without its score term, until the scorer has K positives; the
+  // ranking then chooses among those.
+  Detection costly_scorer_first() {
     auto t = clk::now();
     std::vector<GraspCandidate> ok;
     std::vector<GraspIk> iks;
-    reachable_of(res.survivors, ok, iks);
+    reachable_of(res_.survivors, ok, iks);
     for (auto& c : ok) c.score = 1.f;  // the score term is left out of the first ranking
-    st.reachable = static_cast<int>(ok.size());
+    st_.reachable = static_cast<int>(ok.size());
     if (ok.empty()) {
-      st.seconds_selection = since(t);
+      st_.seconds_selection = since(t);
       return finish("reachability");
     }
     std::vector<CostTerms> terms;
@@ -226,44 +100,158 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
       ranked.push_back(ok[i]);
       ranked_iks.push_back(iks[i]);
     }
-    st.seconds_selection = since(t);
+    st_.seconds_selection = since(t);
     return score_and_choose(ranked, ranked_iks);
   }
 
-  auto t = clk::now();
-  if (p_.reachability_first && kind_ != DetectorKind::Gpd) {
-    // Eq. 2 and the thesis heuristic rank every candidate that is both classifier-positive and
-    // reachable, so the order of the two tests does not change the choice: the feasibility test
-    // (~1 ms of IK per candidate and core) goes first and the classifier (~2 ms per image) sees
-    // only reachable survivors. Filtering keeps the order, the ranking gets the same list, the
-    // first maximum is the same candidate (tests/sim/test_fast_paths.cc).
+  // Eq. 2 and the thesis heuristic rank every candidate that is both classifier-positive and
+  // reachable, so the order of the two tests does not change the choice: the feasibility test
+  // (~1 ms of IK per candidate and core) goes first and the classifier (~2 ms per image) sees
+  // only reachable survivors. Filtering keeps the order, the ranking gets the same list, the
+  // first maximum is the same candidate (tests/sim/test_fast_paths.cc).
+  Detection reachability_first() {
+    const auto t = clk::now();
     std::vector<GraspCandidate> ok;
     std::vector<GraspIk> iks;
-    reachable_of(res.survivors, ok, iks);
-    st.seconds_selection = since(t);
+    reachable_of(res_.survivors, ok, iks);
+    st_.seconds_selection = since(t);
     if (ok.empty()) return finish("reachability");
     Detection d = score_and_choose(ok, iks);
     d.stages.reachable = d.stages.classified_good;  // positive and reachable
     return d;
   }
 
-  // Step VI: score every survivor; keep scores > 0 (paper §2.1 VI).
-  ScorerStats ss;
-  const std::vector<float> scores = scorer.score(res.survivors, res, &ss);
-  note_scoring(ss, since(t));
-  std::vector<GraspCandidate> good;
-  for (size_t i = 0; i < res.survivors.size(); ++i)
-    if (scores[i] > 0.f) {
-      good.push_back(res.survivors[i]);
-      good.back().score = scores[i];
+  // The paper's order: step VI scores every survivor and keeps scores > 0 (§2.1 VI); step VII
+  // tests feasibility, then ranks.
+  Detection paper_order() {
+    auto t = clk::now();
+    ScorerStats ss;
+    const std::vector<float> scores = scorer_.score(res_.survivors, res_, &ss);
+    note_scoring(ss, since(t));
+    std::vector<GraspCandidate> good;
+    for (size_t i = 0; i < res_.survivors.size(); ++i)
+      if (scores[i] > 0.f) {
+        good.push_back(res_.survivors[i]);
+        good.back().score = scores[i];
+      }
+    st_.classified_good = static_cast<int>(good.size());
+    if (good.empty()) return finish("classifier");
+    t = clk::now();
+    if (kind_ == DetectorKind::Gpd) {
+      best_reachable_score(good);
+    } else {
+      std::vector<GraspCandidate> ok;
+      std::vector<GraspIk> iks;
+      reachable_of(good, ok, iks);
+      st_.reachable = static_cast<int>(ok.size());
+      if (!ok.empty()) choose(ok, iks);
     }
-  st.classified_good = static_cast<int>(good.size());
-  if (good.empty()) return finish("classifier");
+    st_.seconds_selection = since(t);
+    if (!out_.best) return finish("reachability");
+    return finish("");
+  }
 
-  // Step VII: feasibility, then the detector's ranking.
-  t = clk::now();
-  if (kind_ == DetectorKind::Gpd) {
-    // The reference method: the best classifier score that the arm can reach.
+ private:
+  // Step VII's feasibility: fingertips above the table, IK of grasp and pre-grasp away from the
+  // joint limits. The executor comes in along the approach from the pre-grasp pose and lifts
+  // straight up after closing (grasp_motion.h): the detector asks what the planner will ask.
+  std::optional<GraspIk> feasible(const GraspCandidate& c) const {
+    for (double side : {-0.5, 0.5}) {
+      const Eigen::Vector3d tip =
+          c.T_world_hand * Eigen::Vector3d(g_.depth, side * g_.max_aperture, 0);
+      if (tip.z() < p_.min_tip_height) return std::nullopt;
+    }
+    GraspReach r = reach_grasp(kin_, c.T_world_hand, current_, p_.motion, p_.joint_limit_margin);
+    if (!r.grasp) return std::nullopt;
+    return std::optional<GraspIk>(r.grasp->ik);
+  }
+
+  // feasible() of every candidate, in order; on the pipeline's threads when the kinematics allow
+  // (each candidate's answer depends on it alone, so the split does not change it).
+  std::vector<std::optional<GraspIk>> feasible_all(const std::vector<GraspCandidate>& cs) const {
+    std::vector<std::optional<GraspIk>> out(cs.size());
+    const int n = static_cast<int>(cs.size());
+    const int nt =
+        kin_.concurrent() ? std::max(1, std::min(p_.perception.candidates.threads, n / 4)) : 1;
+    if (nt <= 1) {
+      for (int i = 0; i < n; ++i) out[i] = feasible(cs[i]);
+      return out;
+    }
+    std::vector<std::thread> pool;
+    for (int k = 0; k < nt; ++k)
+      pool.emplace_back([&, k] {
+        for (int i = n * k / nt; i < n * (k + 1) / nt; ++i) out[i] = feasible(cs[i]);
+      });
+    for (auto& th : pool) th.join();
+    return out;
+  }
+
+  // The reachable ones of `cs`, in order, with their IK.
+  void reachable_of(const std::vector<GraspCandidate>& cs, std::vector<GraspCandidate>& ok,
+                    std::vector<GraspIk>& iks) const {
+    const auto all = feasible_all(cs);
+    for (size_t i = 0; i < all.size(); ++i)
+      if (all[i]) {
+        ok.push_back(cs[i]);
+        iks.push_back(*all[i]);
+      }
+  }
+
+  // The detector's ranking values of reachable candidates (eq. 2 for vcloud, the thesis
+  // heuristic, or the score alone for gpd); higher is better.
+  std::vector<double> rank(const std::vector<GraspCandidate>& c, const std::vector<GraspIk>& iks,
+                           std::vector<CostTerms>& terms) const {
+    terms.assign(c.size(), CostTerms{});
+    std::vector<double> value(c.size());
+    if (kind_ == DetectorKind::VCloud) {
+      for (size_t i = 0; i < c.size(); ++i) {
+        const Eigen::Vector3d approach = iks[i].T_world_hand.linear().col(0);
+        terms[i] = {c[i].visibility, c[i].score,
+                    directional_manipulability(kin_.jacobian(iks[i].q), approach),
+                    arm_config_similarity(iks[i].q, current_)};
+      }
+      value = cost_function(terms, p_.weights);
+    } else if (kind_ == DetectorKind::GpdHeuristic) {
+      std::vector<HeuristicTerms> h(c.size());
+      for (size_t i = 0; i < c.size(); ++i)
+        h[i] = {c[i].centre(g_).z(), iks[i].T_world_hand.linear()(2, 0), c[i].width,
+                joint_distance(iks[i].q, current_)};
+      value = thesis_heuristic(h, p_.heuristic);
+    } else {
+      for (size_t i = 0; i < c.size(); ++i) {
+        value[i] = c[i].score;
+        terms[i] = {c[i].visibility, c[i].score, 0, 0};
+      }
+    }
+    return value;
+  }
+
+  void select(const GraspCandidate& c, const GraspIk& ik, double value, CostTerms terms) {
+    SelectedGrasp s;
+    s.candidate = c;
+    s.candidate.T_world_hand = ik.T_world_hand;
+    s.q = ik.q;
+    s.value = value;
+    s.terms = terms;
+    out_.best = s;
+  }
+
+  void note_scoring(const ScorerStats& ss, double seconds) {
+    st_.scored = ss.scored;
+    st_.seconds_images = ss.seconds_images;
+    st_.seconds_classifier = ss.seconds_images > 0 ? ss.seconds_scoring : seconds;
+  }
+
+  // The detector's ranking over `c`; the first maximum is selected (ties keep the given order).
+  void choose(const std::vector<GraspCandidate>& c, const std::vector<GraspIk>& iks) {
+    std::vector<CostTerms> terms;
+    const std::vector<double> v = rank(c, iks, terms);
+    const size_t b = static_cast<size_t>(std::max_element(v.begin(), v.end()) - v.begin());
+    select(c[b], iks[b], v[b], terms[b]);
+  }
+
+  // The reference method's step VII: the best classifier score that the arm can reach.
+  void best_reachable_score(const std::vector<GraspCandidate>& good) {
     std::vector<size_t> order(good.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(),
@@ -271,20 +259,81 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
     for (size_t i : order) {
       const auto ik = feasible(good[i]);
       if (!ik) continue;
-      ++st.reachable;
+      ++st_.reachable;
       select(good[i], *ik, good[i].score, {good[i].visibility, good[i].score, 0, 0});
       break;
     }
-  } else {
-    std::vector<GraspCandidate> ok;
-    std::vector<GraspIk> iks;
-    reachable_of(good, ok, iks);
-    st.reachable = static_cast<int>(ok.size());
-    if (!ok.empty()) choose(ok, iks);
   }
-  st.seconds_selection = since(t);
-  if (!out.best) return finish("reachability");
-  return finish("");
+
+  // Step VI on reachable candidates (with their IK), then the choice among the positive ones
+  // (score > 0, paper §2.1 VI), each carrying its score.
+  Detection score_and_choose(const std::vector<GraspCandidate>& c,
+                             const std::vector<GraspIk>& iks) {
+    auto t = clk::now();
+    ScorerStats ss;
+    const std::vector<float> scores = scorer_.score(c, res_, &ss);
+    note_scoring(ss, since(t));
+    t = clk::now();
+    std::vector<GraspCandidate> good;
+    std::vector<GraspIk> good_iks;
+    for (size_t i = 0; i < c.size(); ++i)
+      if (scores[i] > 0.f) {
+        good.push_back(c[i]);
+        good.back().score = scores[i];
+        good_iks.push_back(iks[i]);
+      }
+    st_.classified_good = static_cast<int>(good.size());
+    if (good.empty()) return finish("classifier");
+    choose(good, good_iks);  // ties (all gpd scores equal) keep the given order
+    st_.seconds_selection += since(t);
+    return finish("");
+  }
+
+  const DetectorKind kind_;
+  const DetectorParams& p_;
+  const GripperGeometry& g_;
+  const Kinematics& kin_;
+  const JointVector& current_;
+  const GraspScorer& scorer_;
+  const PerceptionResult& res_;
+  Detection& out_;
+  DetectionStages& st_;
+  const clk::time_point t0_;
+};
+
+}  // namespace
+
+Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& kin,
+                           const JointVector& current, Rng& rng,
+                           const DetectionContext& ctx) const {
+  const auto t0 = clk::now();
+  const GraspScorer& scorer = ctx.scorer ? *ctx.scorer : scorer_;
+  Detection out;
+  DetectionStages& st = out.stages;
+  st.scorer = scorer.name();
+  // Steps I-V.
+  PerceptionParams pp = p_.perception;
+  pp.candidates.background = ctx.background;
+  const PerceptionResult res = perceive(frames, pp, rng);
+  out.perception = res.report;
+  st.seconds_perception = since(t0);
+  st.poses = res.report.poses;
+  st.candidates = static_cast<int>(res.candidates.size());
+  {
+    const FilterReport& f = res.report.filters;
+    st.after_keypoints =
+        pp.apply_visibility_filters
+            ? f.input - f.removed_palm_not_visible - f.removed_palm_too_close - f.removed_finger
+            : st.candidates;
+  }
+  st.after_filters = static_cast<int>(res.survivors.size());
+  // Steps VI-VII.
+  Selection sel(kind_, p_, kin, current, scorer, res, out, t0);
+  if (res.candidates.empty()) return sel.finish("candidates");
+  if (res.survivors.empty()) return sel.finish("visibility filters");
+  if (scorer.max_positives() > 0) return sel.costly_scorer_first();
+  if (p_.reachability_first && kind_ != DetectorKind::Gpd) return sel.reachability_first();
+  return sel.paper_order();
 }
 
 }  // namespace vgrasp

@@ -157,7 +157,7 @@ TEST(Protocol, RunRoundCountsTrialsAttemptsAndPlanningFailuresAsThePaperDoes) {
   fs::create_directories(dir);
   {
     std::ofstream f(dir / "trials.jsonl");
-    for (const auto& l : log.trials) f << l << "\n";
+    for (const auto& l : log.trials) f << to_json_line(l) << "\n";
   }
   const auto sum = summarise((dir / "trials.jsonl").string(), "");
   ASSERT_EQ(sum.size(), 1u);
@@ -307,21 +307,38 @@ TEST(Protocol, LabelExecutionAgreementAndNoGraspReasonsCountedFromTheLog) {
   const fs::path dir = fresh_dir("vgrasp_protocol_agree");
   fs::create_directories(dir);
   {
-    const std::string st = R"("stage":{"background":"steps","cameras":1,"detector":"vcloud"})";
-    auto att = [&](bool ok, int label, const char* outcome, const char* label_outcome) {
-      return std::string("{\"event\":\"attempt\",") + st +
-             ",\"candidates\":10,\"after_filters\":2,\"poses\":80,\"success\":" +
-             (ok ? "true" : "false") + ",\"outcome\":\"" + outcome +
-             "\",\"robot_seconds\":1.0,\"label_physics\":" + std::to_string(label) +
-             ",\"label_physics_outcome\":\"" + label_outcome + "\"}\n";
+    const StageSpec st{"steps", 1, DetectorKind::VCloud};
+    auto detection = [&](TrialEvent e, int trial) {
+      TrialRecord r;
+      r.event = e;
+      r.stage = st;
+      r.trial = trial;
+      r.candidates = 10;
+      r.poses = 80;
+      return r;
     };
+    auto att = [&](int trial, bool ok, int label, const char* outcome, const char* label_outcome) {
+      TrialRecord r = detection(TrialEvent::Attempt, trial);
+      r.after_filters = 2;
+      r.grasp = GraspRecord{};
+      r.success = ok;
+      r.outcome = outcome;
+      r.robot_seconds = 1.0;
+      r.label_physics = label;
+      r.label_physics_outcome = label_outcome;
+      return to_json_line(r) + "\n";
+    };
+    TrialRecord head;
+    head.stage = st;
+    head.objects_placed = 10;
+    head.completeness = 0.8;
+    TrialRecord none = detection(TrialEvent::NoGrasp, 4);
+    none.lost_at = "classifier";
     std::ofstream f(dir / "trials.jsonl");
-    f << "{\"event\":\"round\"," << st << ",\"objects_placed\":10,\"completeness\":0.8}\n"
-      << att(true, 1, "success", "lifted") << att(false, 0, "closed on nothing", "dropped")
-      << att(false, 1, "dropped while carrying", "lifted") << att(true, 0, "success", "dropped")
-      << "{\"event\":\"no grasp\"," << st
-      << R"(,"candidates":10,"after_filters":0,"poses":80,"lost_at":"classifier"})"
-      << "\n";
+    f << to_json_line(head) << "\n"
+      << att(0, true, 1, "success", "lifted") << att(1, false, 0, "closed on nothing", "dropped")
+      << att(2, false, 1, "dropped while carrying", "lifted")
+      << att(3, true, 0, "success", "dropped") << to_json_line(none) << "\n";
   }
   const auto sum = summarise((dir / "trials.jsonl").string(), "");
   ASSERT_EQ(sum.size(), 1u);
@@ -371,4 +388,31 @@ TEST(Intervals, WilsonIntervalMatchesTheFormulaWorkedByHand) {
   std::tie(lo, hi) = bench::wilson_interval(0, 0);
   EXPECT_EQ(lo, 0.0);
   EXPECT_EQ(hi, 1.0);
+}
+
+// The one schema: every record of every committed log (results/: Table 2, the oracle runs with
+// oracle_k, the skip-background runs) read back and written again gives the same bytes, so the
+// writer, the tables and the analyses agree on every field.
+TEST(TrialLog, EveryCommittedLogRoundTripsByteForByte) {
+  int files = 0, lines = 0;
+  for (const auto& e :
+       fs::recursive_directory_iterator(std::string(VGRASP_SOURCE_DIR) + "/results")) {
+    const std::string name = e.path().filename().string();
+    if (name != "trials.jsonl" && name != "timings.jsonl") continue;
+    ++files;
+    std::ifstream in(e.path());
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+      ++n;
+      const std::string file = e.path().string();
+      const std::string again = name == "trials.jsonl"
+                                    ? to_json_line(trial_record_from_json(line, file, n))
+                                    : to_json_line(timing_record_from_json(line, file, n));
+      ASSERT_EQ(again, line) << file << " line " << n;
+    }
+    lines += n;
+  }
+  EXPECT_GE(files, 12);  // 6 experiment folders, trials and timings each
+  EXPECT_GT(lines, 6000);
 }

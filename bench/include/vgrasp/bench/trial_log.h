@@ -1,0 +1,87 @@
+// The trial log's one schema (DESIGN.md §5): every line of OUT/trials.jsonl is a TrialRecord —
+// a round's head, a detection that gave no grasp, a planning failure, an attempt, or a backend
+// fault — and every line of OUT/timings.jsonl a TimingRecord. The experiment writes them, Table 2
+// and the failure analyses read them back, all through to_json / from_json here, so a field is
+// spelt once. JSON objects are written with sorted keys: the same records give the same bytes.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vgrasp/core/detector.h"
+
+namespace vgrasp::bench {
+
+// A stage of an experiment: background x cameras x detector (paper §4.2, Table 2's rows).
+struct StageSpec {
+  std::string background;  // scene name: steps, pillars, tabletop
+  int cameras = 1;
+  DetectorKind detector = DetectorKind::VCloud;
+  std::string id() const;  // "steps-1cam-vcloud"
+};
+
+enum class TrialEvent { Round, NoGrasp, PlanningFailure, Attempt, Fault };
+const char* trial_event_name(TrialEvent e);  // "round", "no grasp", "planning failure", ...
+
+// The grasp a detection chose, as executed (T_world_hand's origin and axes, core/gripper.h).
+struct GraspRecord {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(), approach = Eigen::Vector3d::Zero(),
+                  closing = Eigen::Vector3d::Zero();
+  double width = 0, value = 0, visibility = 0, score = 0;
+  std::array<double, 6> q{};
+};
+
+struct TrialRecord {
+  TrialEvent event = TrialEvent::Round;
+  StageSpec stage;
+  int round = 0;
+  // event == Round: the round's head.
+  uint64_t seed = 0;
+  std::string protocol;
+  int objects_placed = 0;
+  double completeness = 0;
+  bool skip_background = false, clearance = false;  // written only when true
+  std::string scorer = "onnx";                      // also on every detection
+  int oracle_k = 0;                                 // written for oracle-physics only
+  // Detections (NoGrasp, PlanningFailure, Attempt) and faults.
+  int trial = 0, detection = 0;
+  // Counts per stage of the detector (core/detector.h DetectionStages; N counted as poses).
+  int poses = 0, candidates = 0, after_keypoints = 0, after_filters = 0, scored = 0,
+      classified_good = 0, reachable = 0;
+  std::string lost_at;
+  std::optional<GraspRecord> grasp;  // PlanningFailure and Attempt
+  std::string outcome, detail;       // outcome_name() words; the fault's message in `detail`
+  double robot_seconds = 0;
+  int label_physics = -1, label_geometric = -1;  // --diagnose; -1: not labelled
+  std::string label_physics_outcome;
+  bool success = false;  // Attempt
+  int objects_in_field = 0;
+  bool trial_over = true;
+  std::string phase;  // Fault: "observe" or "execute"
+  // Keys a log written before they existed lacks (scorer, poses, after_keypoints, scored): read
+  // as their defaults, and left out again when such a record is written, so old logs round-trip.
+  std::vector<std::string> absent;
+};
+
+struct TimingRecord {
+  StageSpec stage;
+  int round = 0, trial = 0, detection = 0;
+  double seconds_detection = 0, seconds_perception = 0, seconds_images = 0, seconds_classifier = 0,
+         seconds_selection = 0;
+  std::optional<double> seconds_execution_wall;  // when a grasp was executed
+};
+
+// One JSON line (no newline). The keys each event writes are the log's format since issue 5.
+std::string to_json_line(const TrialRecord& r);
+std::string to_json_line(const TimingRecord& r);
+// Parses one line; throws vgrasp::Error naming `file`, the line number and the field.
+TrialRecord trial_record_from_json(const std::string& line, const std::string& file, int line_no);
+TimingRecord timing_record_from_json(const std::string& line, const std::string& file, int line_no);
+// Every record of a trials.jsonl (blank lines skipped); throws naming the file and line.
+std::vector<TrialRecord> read_trial_log(const std::string& path);
+
+}  // namespace vgrasp::bench

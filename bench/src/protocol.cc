@@ -1,0 +1,255 @@
+#include "vgrasp/bench/protocol.h"
+
+#include <chrono>
+
+#include "vgrasp/core/error.h"
+#include "vgrasp/core/random.h"
+
+namespace vgrasp::bench {
+
+const char* outcome_name(Outcome o) {
+  switch (o) {
+    case Outcome::Success:
+      return "success";
+    case Outcome::PlanningFailure:
+      return "planning failure";
+    case Outcome::CollidedOnApproach:
+      return "collided on approach";
+    case Outcome::TouchedBeforeClosing:
+      return "touched before closing";
+    case Outcome::ClosedOnNothing:
+      return "closed on nothing";
+    case Outcome::DroppedWhileCarrying:
+      return "dropped while carrying";
+  }
+  return "?";
+}
+
+Protocol protocol_from_name(const std::string& n) {
+  if (n == "paper") return Protocol::Paper;
+  if (n == "thesis") return Protocol::Thesis;
+  if (n == "vgn") return Protocol::Vgn;
+  throw Error("protocol: unknown name '" + n + "' (expected paper, thesis or vgn)");
+}
+
+const char* protocol_name(Protocol p) {
+  switch (p) {
+    case Protocol::Paper:
+      return "paper";
+    case Protocol::Thesis:
+      return "thesis";
+    case Protocol::Vgn:
+      return "vgn";
+  }
+  return "?";
+}
+
+std::string StageSpec::id() const {
+  return background + "-" + std::to_string(cameras) + "cam-" + detector_name(detector);
+}
+
+void ExperimentParams::validate() const {
+  if (rounds <= 0 || rounds > 10000) throw Error("experiment: rounds must be in 1..10000");
+  if (trials <= 0 || trials > 1000) throw Error("experiment: trials must be in 1..1000");
+  if (max_planning_failures <= 0) throw Error("experiment: max_planning_failures must be >= 1");
+  if (jobs <= 0 || jobs > 64) throw Error("experiment: jobs must be in 1..64");
+  check_scorer_name(scorer);
+  if (oracle_k <= 0 || oracle_k > 1000) throw Error("experiment: oracle_k must be in 1..1000");
+}
+
+namespace {
+
+using clk = std::chrono::steady_clock;
+double since(clk::time_point t) { return std::chrono::duration<double>(clk::now() - t).count(); }
+
+// One round played by the protocol: the records it writes, the counters that end it.
+class RoundPlay {
+ public:
+  RoundPlay(const StageSpec& stage, int round, uint64_t seed, Round& r, const GraspDetector& det,
+            const ExperimentParams& p)
+      : stage_(stage), round_(round), seed_(seed), r_(r), be_(r.backend()), det_(det), p_(p) {}
+
+  RoundLog play() {
+    // The round's first observation gives eq. 3's completeness (the paper reports it per round).
+    if (!observe(-1, -1)) return std::move(log_);
+    head();
+    bool first = true;
+    for (int trial = 0; trial < p_.trials && !over(); ++trial)
+      for (int detection = 0;; ++detection) {
+        if (!first && !observe(trial, detection)) return std::move(log_);  // step VIII
+        first = false;
+        const auto step = detect_and_execute(trial, detection);
+        if (step == Step::Fault) return std::move(log_);
+        if (step == Step::TrialOver) break;
+      }
+    return std::move(log_);
+  }
+
+ private:
+  enum class Step { Again, TrialOver, Fault };
+
+  TrialRecord record(TrialEvent e, int trial, int detection) const {
+    TrialRecord t;
+    t.event = e;
+    t.stage = stage_;
+    t.round = round_;
+    t.trial = trial;
+    t.detection = detection;
+    return t;
+  }
+
+  // A fault ends the round with a record of where it happened (the backend has stopped the arm).
+  void fault(const char* phase, int trial, int detection, const std::string& what) {
+    TrialRecord t = record(TrialEvent::Fault, trial, detection);
+    t.phase = phase;
+    t.detail = what;
+    log_.trials.push_back(t);
+  }
+
+  bool observe(int trial, int detection) {
+    try {
+      obs_ = be_.observe();
+      return true;
+    } catch (const BackendFault& e) {
+      fault("observe", trial, detection, e.what());
+      return false;
+    }
+  }
+
+  void head() {
+    TrialRecord h = record(TrialEvent::Round, 0, 0);
+    h.seed = seed_;
+    h.protocol = protocol_name(p_.protocol);
+    h.objects_placed = r_.objects_placed();
+    h.completeness = r_.completeness(obs_);
+    h.skip_background = p_.skip_background;
+    h.clearance = p_.clearance;
+    h.scorer = p_.scorer;
+    h.oracle_k = p_.oracle_k;
+    log_.trials.push_back(h);
+  }
+
+  // The protocol's end of a round (paper: the trial count alone, in play()).
+  bool over() const {
+    if (r_.objects_in_field() == 0) return true;  // cleared
+    if (p_.protocol == Protocol::Thesis && (failed_in_row_ >= 3 || empty_in_row_ >= 3)) return true;
+    return p_.protocol == Protocol::Vgn && failed_in_row_ >= 2;
+  }
+
+  // What the detector gets besides the frames: the empty field and an oracle, where asked for.
+  DetectionContext context(std::unique_ptr<GraspScorer>& oracle) {
+    DetectionContext ctx;
+    ctx.background = p_.skip_background || p_.clearance ? r_.background() : nullptr;
+    if (p_.clearance && !ctx.background)
+      throw Error("experiment: --clearance needs the empty field, which the '" + be_.name() +
+                  "' backend cannot give");
+    if (p_.scorer != "onnx") {
+      // Ground truth as it is now (objects removed or moved by earlier attempts).
+      oracle = r_.oracle(p_.scorer, p_.oracle_k);
+      if (!oracle)
+        throw Error("experiment: --scorer " + p_.scorer + " needs ground truth, which the '" +
+                    be_.name() + "' backend does not have");
+      ctx.scorer = oracle.get();
+    }
+    return ctx;
+  }
+
+  Step detect_and_execute(int trial, int detection) {
+    Rng rng(seed_, 1000 + 16 * static_cast<uint64_t>(trial) + static_cast<uint64_t>(detection));
+    const auto t0 = clk::now();
+    std::unique_ptr<GraspScorer> oracle;
+    const DetectionContext ctx = context(oracle);
+    const Detection d = det_.detect(obs_.frames, be_.kinematics(), be_.joints(), rng, ctx);
+    TimingRecord tim;
+    tim.stage = stage_;
+    tim.round = round_;
+    tim.trial = trial;
+    tim.detection = detection;
+    tim.seconds_detection = since(t0);
+    tim.seconds_perception = d.stages.seconds_perception;
+    tim.seconds_images = d.stages.seconds_images;
+    tim.seconds_classifier = d.stages.seconds_classifier;
+    tim.seconds_selection = d.stages.seconds_selection;
+    // Counts per stage, N as the paper counts it (poses; core/candidates.h).
+    TrialRecord rec = record(TrialEvent::NoGrasp, trial, detection);
+    rec.scorer = d.stages.scorer;
+    rec.poses = d.stages.poses;
+    rec.candidates = d.stages.candidates;
+    rec.after_keypoints = d.stages.after_keypoints;
+    rec.after_filters = d.stages.after_filters;
+    rec.scored = d.stages.scored;
+    rec.classified_good = d.stages.classified_good;
+    rec.reachable = d.stages.reachable;
+    rec.lost_at = d.stages.lost_at;
+    bool trial_over = true;
+    if (!d.best) {
+      ++empty_in_row_;
+    } else {
+      rec.grasp = grasp_record(*d.best);
+      const auto te = clk::now();
+      AttemptResult a;
+      try {
+        a = be_.execute(*d.best);
+      } catch (const BackendFault& e) {
+        fault("execute", trial, detection, e.what());
+        log_.timings.push_back(tim);
+        return Step::Fault;
+      }
+      tim.seconds_execution_wall = since(te);
+      rec.outcome = outcome_name(a.outcome);
+      rec.detail = a.detail;
+      rec.robot_seconds = a.execution_seconds;
+      rec.label_physics = a.label_physics;
+      rec.label_geometric = a.label_geometric;
+      rec.label_physics_outcome = a.label_physics_outcome;
+      if (a.planning_failure()) {
+        rec.event = TrialEvent::PlanningFailure;
+        trial_over = detection + 1 >= p_.max_planning_failures;
+        if (trial_over) ++empty_in_row_;
+      } else {
+        rec.event = TrialEvent::Attempt;
+        rec.success = a.success();
+        empty_in_row_ = 0;
+        failed_in_row_ = a.success() ? 0 : failed_in_row_ + 1;
+      }
+    }
+    rec.objects_in_field = r_.objects_in_field();
+    rec.trial_over = trial_over;
+    log_.trials.push_back(rec);
+    log_.timings.push_back(tim);
+    return trial_over ? Step::TrialOver : Step::Again;
+  }
+
+  static GraspRecord grasp_record(const SelectedGrasp& g) {
+    GraspRecord r;
+    r.position = g.candidate.T_world_hand.translation();
+    r.approach = g.candidate.T_world_hand.linear().col(0);
+    r.closing = g.candidate.T_world_hand.linear().col(1);
+    r.width = g.candidate.width;
+    r.value = g.value;
+    r.visibility = g.candidate.visibility;
+    r.score = g.candidate.score;
+    for (int j = 0; j < 6; ++j) r.q[static_cast<size_t>(j)] = g.q[j];
+    return r;
+  }
+
+  const StageSpec& stage_;
+  const int round_;
+  const uint64_t seed_;
+  Round& r_;
+  Backend& be_;
+  const GraspDetector& det_;
+  const ExperimentParams& p_;
+  RoundLog log_;
+  Observation obs_;
+  int failed_in_row_ = 0, empty_in_row_ = 0;
+};
+
+}  // namespace
+
+RoundLog run_round(const StageSpec& stage, int round, uint64_t seed, Round& r,
+                   const GraspDetector& det, const ExperimentParams& p) {
+  return RoundPlay(stage, round, seed, r, det, p).play();
+}
+
+}  // namespace vgrasp::bench

@@ -1,0 +1,264 @@
+#include "vgrasp/bench/trial_log.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "vgrasp/core/error.h"
+
+using nlohmann::json;
+
+namespace vgrasp::bench {
+
+namespace {
+
+json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+Eigen::Vector3d vec(const json& j) {
+  if (!j.is_array() || j.size() != 3) throw Error("expected [x, y, z]");
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+json stage_json(const StageSpec& s) {
+  return {{"background", s.background},
+          {"cameras", s.cameras},
+          {"detector", detector_name(s.detector)}};
+}
+StageSpec stage_from(const json& j) {
+  StageSpec s;
+  s.background = j.at("background").get<std::string>();
+  s.cameras = j.at("cameras").get<int>();
+  s.detector = detector_from_name(j.at("detector").get<std::string>());
+  return s;
+}
+
+TrialEvent event_from(const std::string& e) {
+  for (TrialEvent k : {TrialEvent::Round, TrialEvent::NoGrasp, TrialEvent::PlanningFailure,
+                       TrialEvent::Attempt, TrialEvent::Fault})
+    if (e == trial_event_name(k)) return k;
+  throw Error("unknown event '" + e + "'");
+}
+
+// An error that already names the file, the field and the line.
+struct LocatedError : Error {
+  using Error::Error;
+};
+
+// Parse errors name the file and line; a bad stage names the field as well.
+template <class F>
+auto parse_line(const std::string& file, int line_no, F&& f) {
+  try {
+    return f();
+  } catch (const LocatedError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw LocatedError(
+        input_error(file, "", "line " + std::to_string(line_no) + ": " + e.what()).what());
+  }
+}
+
+StageSpec stage_at(const json& j, const std::string& file, int line_no) {
+  try {
+    return stage_from(j.at("stage"));
+  } catch (const std::exception& e) {
+    throw LocatedError(
+        input_error(file, "stage", "line " + std::to_string(line_no) + ": " + e.what()).what());
+  }
+}
+
+}  // namespace
+
+const char* trial_event_name(TrialEvent e) {
+  switch (e) {
+    case TrialEvent::Round:
+      return "round";
+    case TrialEvent::NoGrasp:
+      return "no grasp";
+    case TrialEvent::PlanningFailure:
+      return "planning failure";
+    case TrialEvent::Attempt:
+      return "attempt";
+    case TrialEvent::Fault:
+      return "fault";
+  }
+  return "?";
+}
+
+namespace {
+
+// The keys added to the schema after the first logs (issues 7, 9, 12), and so possibly absent.
+constexpr const char* kLaterKeys[] = {"scorer", "poses", "after_keypoints", "scored"};
+
+json without_absent(json j, const TrialRecord& r) {
+  for (const auto& k : r.absent) j.erase(k);
+  return j;
+}
+
+json to_json(const TrialRecord& r) {
+  json j{{"event", trial_event_name(r.event)}, {"stage", stage_json(r.stage)}, {"round", r.round}};
+  if (r.event == TrialEvent::Round) {
+    j["seed"] = r.seed;
+    j["protocol"] = r.protocol;
+    j["objects_placed"] = r.objects_placed;
+    j["completeness"] = r.completeness;
+    if (r.skip_background) j["skip_background"] = true;  // absent: the paper's method
+    if (r.clearance) j["clearance"] = true;              // absent: GPD's final-pose test only
+    j["scorer"] = r.scorer;
+    if (r.scorer == "oracle-physics") j["oracle_k"] = r.oracle_k;
+    return without_absent(std::move(j), r);
+  }
+  j["trial"] = r.trial;
+  j["detection"] = r.detection;
+  if (r.event == TrialEvent::Fault) {
+    j["phase"] = r.phase;
+    j["detail"] = r.detail;
+    return without_absent(std::move(j), r);
+  }
+  j["scorer"] = r.scorer;
+  j["poses"] = r.poses;
+  j["candidates"] = r.candidates;
+  j["after_keypoints"] = r.after_keypoints;
+  j["after_filters"] = r.after_filters;
+  j["scored"] = r.scored;
+  j["classified_good"] = r.classified_good;
+  j["reachable"] = r.reachable;
+  j["lost_at"] = r.lost_at;
+  if (r.event != TrialEvent::NoGrasp) {
+    const GraspRecord g = r.grasp.value_or(GraspRecord{});
+    j["grasp"] = {{"position", vec(g.position)},
+                  {"approach", vec(g.approach)},
+                  {"closing", vec(g.closing)},
+                  {"width", g.width},
+                  {"value", g.value},
+                  {"visibility", g.visibility},
+                  {"score", g.score},
+                  {"q", std::vector<double>(g.q.begin(), g.q.end())}};
+    j["outcome"] = r.outcome;
+    j["detail"] = r.detail;
+    j["robot_seconds"] = r.robot_seconds;
+    if (r.label_physics >= 0) j["label_physics"] = r.label_physics;
+    if (r.label_geometric >= 0) j["label_geometric"] = r.label_geometric;
+    if (!r.label_physics_outcome.empty()) j["label_physics_outcome"] = r.label_physics_outcome;
+    if (r.event == TrialEvent::Attempt) j["success"] = r.success;
+  }
+  j["objects_in_field"] = r.objects_in_field;
+  j["trial_over"] = r.trial_over;
+  return without_absent(std::move(j), r);
+}
+
+}  // namespace
+
+std::string to_json_line(const TrialRecord& r) { return to_json(r).dump(); }
+
+std::string to_json_line(const TimingRecord& t) {
+  json j{{"stage", stage_json(t.stage)},
+         {"round", t.round},
+         {"trial", t.trial},
+         {"detection", t.detection},
+         {"seconds_detection", t.seconds_detection},
+         {"seconds_perception", t.seconds_perception},
+         {"seconds_images", t.seconds_images},
+         {"seconds_classifier", t.seconds_classifier},
+         {"seconds_selection", t.seconds_selection}};
+  if (t.seconds_execution_wall) j["seconds_execution_wall"] = *t.seconds_execution_wall;
+  return j.dump();
+}
+
+TrialRecord trial_record_from_json(const std::string& line, const std::string& file, int line_no) {
+  return parse_line(file, line_no, [&] {
+    const json j = json::parse(line);
+    TrialRecord r;
+    r.event = event_from(j.at("event").get<std::string>());
+    for (const char* k : kLaterKeys)
+      if (!j.contains(k) && r.event != TrialEvent::Fault &&
+          (r.event != TrialEvent::Round || std::string(k) == "scorer"))
+        r.absent.emplace_back(k);
+    r.stage = stage_at(j, file, line_no);
+    r.round = j.at("round").get<int>();
+    if (r.event == TrialEvent::Round) {
+      r.seed = j.at("seed").get<uint64_t>();
+      r.protocol = j.value("protocol", std::string("paper"));
+      r.objects_placed = j.at("objects_placed").get<int>();
+      r.completeness = j.at("completeness").get<double>();
+      r.skip_background = j.value("skip_background", false);
+      r.clearance = j.value("clearance", false);
+      r.scorer = j.value("scorer", std::string("onnx"));  // logs before scorers
+      r.oracle_k = j.value("oracle_k", 0);
+      return r;
+    }
+    r.trial = j.at("trial").get<int>();
+    r.detection = j.at("detection").get<int>();
+    if (r.event == TrialEvent::Fault) {
+      r.phase = j.value("phase", std::string());
+      r.detail = j.value("detail", std::string());
+      return r;
+    }
+    r.scorer = j.value("scorer", std::string("onnx"));
+    r.poses = j.value("poses", 0);  // 0 in logs before N was counted as poses
+    r.candidates = j.at("candidates").get<int>();
+    r.after_keypoints = j.value("after_keypoints", 0);
+    r.after_filters = j.at("after_filters").get<int>();
+    r.scored = j.value("scored", 0);
+    r.classified_good = j.value("classified_good", 0);
+    r.reachable = j.value("reachable", 0);
+    r.lost_at = j.value("lost_at", std::string(r.event == TrialEvent::NoGrasp ? "?" : ""));
+    if (r.event != TrialEvent::NoGrasp) {
+      const json& g = j.at("grasp");
+      GraspRecord gr;
+      gr.position = vec(g.at("position"));
+      gr.approach = vec(g.at("approach"));
+      gr.closing = vec(g.at("closing"));
+      gr.width = g.at("width").get<double>();
+      gr.value = g.at("value").get<double>();
+      gr.visibility = g.at("visibility").get<double>();
+      gr.score = g.at("score").get<double>();
+      const auto q = g.at("q").get<std::vector<double>>();
+      if (q.size() != 6) throw Error("grasp.q: expected 6 joint angles");
+      std::copy(q.begin(), q.end(), gr.q.begin());
+      r.grasp = gr;
+      r.outcome = j.at("outcome").get<std::string>();
+      r.detail = j.value("detail", std::string());
+      r.robot_seconds = j.at("robot_seconds").get<double>();
+      r.label_physics = j.value("label_physics", -1);
+      r.label_geometric = j.value("label_geometric", -1);
+      r.label_physics_outcome = j.value("label_physics_outcome", std::string());
+      if (r.event == TrialEvent::Attempt) r.success = j.at("success").get<bool>();
+    }
+    r.objects_in_field = j.value("objects_in_field", 0);
+    r.trial_over = j.at("trial_over").get<bool>();
+    return r;
+  });
+}
+
+TimingRecord timing_record_from_json(const std::string& line, const std::string& file,
+                                     int line_no) {
+  return parse_line(file, line_no, [&] {
+    const json j = json::parse(line);
+    TimingRecord t;
+    t.stage = stage_at(j, file, line_no);
+    t.round = j.value("round", 0);
+    t.trial = j.value("trial", 0);
+    t.detection = j.value("detection", 0);
+    t.seconds_detection = j.at("seconds_detection").get<double>();
+    t.seconds_perception = j.value("seconds_perception", 0.0);
+    t.seconds_images = j.value("seconds_images", 0.0);
+    t.seconds_classifier = j.value("seconds_classifier", 0.0);
+    t.seconds_selection = j.value("seconds_selection", 0.0);
+    if (j.contains("seconds_execution_wall"))
+      t.seconds_execution_wall = j.at("seconds_execution_wall").get<double>();
+    return t;
+  });
+}
+
+std::vector<TrialRecord> read_trial_log(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw input_error(path, "", "cannot read the trial log");
+  std::vector<TrialRecord> out;
+  std::string text;
+  int ln = 0;
+  while (std::getline(in, text)) {
+    ++ln;
+    if (!text.empty()) out.push_back(trial_record_from_json(text, path, ln));
+  }
+  return out;
+}
+
+}  // namespace vgrasp::bench
