@@ -103,135 +103,193 @@ void ExecutionParams::validate() const {
   motion.validate();
 }
 
+namespace {
+
+// One attempt through the physics, phase by phase (DESIGN.md §1 Backend::execute): the transit
+// and the approach (collisions watched), the closing, the lift and the carry, the release and
+// the way home, then the outcome from ground truth.
+class Attempt {
+ public:
+  Attempt(World& world, const GraspPlan& plan, const JointVector& q_park, uint64_t seed,
+          const ExecutionParams& p, ExecutionResult& r)
+      : w_(world),
+        plan_(plan),
+        q_park_(q_park),
+        seed_(seed),
+        p_(p),
+        r_(r),
+        arm_(world),
+        m_(world.model()),
+        d_(world.data()) {
+    const int base = mj_name2id(m_, mjOBJ_BODY, "mico2_base");
+    robot_.assign(m_->ngeom, 0);
+    for (int gi = 0; gi < m_->ngeom; ++gi)
+      for (int b = m_->geom_bodyid[gi]; b > 0; b = m_->body_parentid[b])
+        if (b == base) robot_[gi] = 1;
+    target_ = r_.target ? &w_.objects()[static_cast<size_t>(r_.target - 1)] : nullptr;
+    target_start_ =
+        target_ ? Eigen::Vector3d(w_.object_pose(*target_).translation()) : Eigen::Vector3d::Zero();
+    // Cartesian moves in 8 segments of known length: timed by the approach speed.
+    approach_seg_ = -(p_.motion.pregrasp / 8) / p_.approach_speed;
+    lift_seg_ = -(p_.motion.lift / 8) / p_.approach_speed;
+  }
+
+  // Park -> pre-grasp -> grasp pose with the pre-shaped hand; was the target pushed meanwhile?
+  void approach() {
+    arm_.set_gripper(p_.open_ctrl);
+    arm_.follow(plan_.to_pre.waypoints, p_.joint_speed, 0.2, [this] { watch_collisions(); });
+    arm_.follow(plan_.approach, approach_seg_, 0.2, [this] { watch_collisions(); });
+    pushed_ = target_ &&
+              (w_.object_pose(*target_).translation() - target_start_).norm() > p_.push_tolerance;
+  }
+
+  // Close; if something is held, lift it straight up and carry it over the box.
+  void close_lift_carry() {
+    arm_.gripper_to(p_.close_ctrl, p_.close_time, plan_.approach.back(), none);
+    r_.held = detail::held_object(w_);
+    held_ = r_.held ? &w_.objects()[static_cast<size_t>(r_.held - 1)] : nullptr;
+    if (!held_) return;
+    const double z0 = w_.object_pose(*held_).translation().z();
+    const Eigen::Isometry3d T_hand_obj0 = hand_pose().inverse() * w_.object_pose(*held_);
+    arm_.follow(plan_.lift, lift_seg_, 0.1, none);
+    const double rise = w_.object_pose(*held_).translation().z() - z0;
+    lifted_ = rise > 0.5 * p_.motion.lift && detail::touched_by_both_fingers(w_, r_.held);
+    arm_.follow(plan_.to_box.waypoints, p_.joint_speed, 0.3, none);
+    carried_ = detail::touched_by_both_fingers(w_, r_.held);
+    const Eigen::Isometry3d T_hand_obj1 = hand_pose().inverse() * w_.object_pose(*held_);
+    r_.slip = (T_hand_obj1.translation() - T_hand_obj0.translation()).norm();
+  }
+
+  // Open (over the box, or where the grasp failed), then home: kinematically once the released
+  // object rests (ExecutionParams::kinematic_return), or simulated along the planned path.
+  void release_and_return() {
+    arm_.gripper_to(0.0, p_.open_time, held_ ? plan_.q_drop : plan_.approach.back(), none);
+    if (p_.kinematic_return) {
+      if (held_)
+        wait_for_rest();
+      else
+        back_out();  // the fingers may still drag something
+      set_arm_joints(w_, q_park_);
+    } else if (held_) {
+      arm_.follow(plan_.to_park.waypoints, p_.joint_speed, p_.settle_time, none);
+    } else {
+      back_out();
+      const auto home = plan_joint_path(ArmCollisionChecker(w_), arm_.q(), q_park_, plan_lower_,
+                                        plan_upper_, seed_ + 3, p_.planner);
+      arm_.follow(home ? home->waypoints : std::vector<JointVector>{arm_.q(), q_park_},
+                  p_.joint_speed, p_.settle_time, none);
+    }
+    r_.sim_time = arm_.time();
+  }
+
+  void judge() {
+    if (held_ && object_in_box(w_, *held_)) {
+      r_.outcome = bench::Outcome::Success;
+    } else if (collided_) {
+      r_.outcome = bench::Outcome::CollidedOnApproach;
+      r_.detail = "pressed into " + collided_with_;
+    } else if (pushed_) {
+      r_.outcome = bench::Outcome::TouchedBeforeClosing;
+    } else if (!held_) {
+      r_.outcome = bench::Outcome::ClosedOnNothing;
+    } else {
+      r_.outcome = bench::Outcome::DroppedWhileCarrying;
+      r_.detail = !lifted_    ? "not lifted with the hand"
+                  : !carried_ ? "fell out while carried"
+                              : "released but missed the box";
+    }
+  }
+
+  void set_limits(const JointVector& lo, const JointVector& hi) {
+    plan_lower_ = lo;
+    plan_upper_ = hi;
+  }
+
+ private:
+  static void none() {}
+
+  Eigen::Isometry3d hand_pose() const { return body_pose(w_, arm_.addresses().link6_body); }
+
+  // Collisions count from the park pose until the fingers start closing: the arm or hand
+  // pressing into anything but the target.
+  void watch_collisions() {
+    if (collided_) return;
+    for (int i = 0; i < d_->ncon; ++i) {
+      const mjContact& c = d_->contact[i];
+      if (robot_[c.geom1] == robot_[c.geom2] || c.dist > -p_.penetration) continue;
+      const int other = robot_[c.geom1] ? c.geom2 : c.geom1;
+      if (r_.target && w_.object_of_geom(other) == r_.target) continue;
+      collided_ = true;
+      const char* n = mj_id2name(m_, mjOBJ_GEOM, other);
+      collided_with_ = n ? n : "geom " + std::to_string(other);
+      return;
+    }
+  }
+
+  // At the drop pose until the released object rests (in the box, on its rim or on the floor),
+  // at least settle_time.
+  void wait_for_rest() {
+    const double dt = m_->opt.timestep;
+    const int n_rest = std::max(1, static_cast<int>(std::ceil(p_.rest_time / dt)));
+    const int n_min = static_cast<int>(std::ceil(p_.settle_time / dt));
+    const int n_max = static_cast<int>(std::ceil(p_.max_rest_wait / dt));
+    int calm = 0;
+    for (int k = 0; k < n_max && !(k >= n_min && calm >= n_rest); ++k) {
+      arm_.step(plan_.q_drop, JointVector::Zero(), none);
+      const mjtNum* v = d_->qvel + held_->qvel_adr;
+      const double lin = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]),
+                   ang = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5]);
+      calm = lin < p_.rest_speed && ang < 10 * p_.rest_speed ? calm + 1 : 0;
+    }
+  }
+
+  // Back out along the approach line.
+  void back_out() {
+    std::vector<JointVector> out(plan_.approach.rbegin(), plan_.approach.rend());
+    arm_.follow(out, approach_seg_, 0.0, none);
+  }
+
+  World& w_;
+  const GraspPlan& plan_;
+  const JointVector q_park_;
+  const uint64_t seed_;
+  const ExecutionParams& p_;
+  ExecutionResult& r_;
+  ArmDriver arm_;
+  const mjModel* m_;
+  const mjData* d_;
+  std::vector<char> robot_;  // per geom: part of the arm or hand
+  const PlacedObject* target_ = nullptr;
+  const PlacedObject* held_ = nullptr;
+  Eigen::Vector3d target_start_;
+  double approach_seg_ = 0, lift_seg_ = 0;
+  bool collided_ = false, pushed_ = false, lifted_ = false, carried_ = false;
+  std::string collided_with_;
+  JointVector plan_lower_ = JointVector::Zero(), plan_upper_ = JointVector::Zero();
+};
+
+}  // namespace
+
 ExecutionResult execute_grasp(World& world, const Eigen::Isometry3d& T_world_hand,
                               const GripperGeometry& g, uint64_t seed, const ExecutionParams& p) {
   ExecutionResult r;
   const ArmKinematics kin(world, g);
   const JointVector q_park = arm_joints(world);
   r.target = grasp_target(world, T_world_hand, g);
-  // --- Plan everything before the arm moves.
+  // Plan everything before the arm moves (world_model/grasp_plan.h).
   const GraspPlan plan = plan_grasp(world, kin, T_world_hand, q_park, r.target, seed, p);
   if (!plan.failure.empty()) {
     r.outcome = bench::Outcome::PlanningFailure;
     r.detail = plan.failure;
     return r;
   }
-  const JointVector lo = kin.lower(), hi = kin.upper();
-  const JointPath* to_pre = &plan.to_pre;
-  const JointPath* to_box = &plan.to_box;
-  const JointPath* to_park = &plan.to_park;
-  const std::optional<JointVector> q_drop = plan.q_drop;
-  r.used_planner = to_pre->planned || to_box->planned || to_park->planned;
-
-  // --- Execute through the physics.
-  ArmDriver arm(world);
-  const mjModel* m = world.model();
-  const mjData* d = world.data();
-  const int base = mj_name2id(m, mjOBJ_BODY, "mico2_base");
-  std::vector<char> robot(m->ngeom, 0);
-  for (int gi = 0; gi < m->ngeom; ++gi)
-    for (int b = m->geom_bodyid[gi]; b > 0; b = m->body_parentid[b])
-      if (b == base) robot[gi] = 1;
-  bool collided = false;
-  std::string collided_with;
-  // Collisions count from the park pose until the fingers start closing: the arm or hand pressing
-  // into anything but the target.
-  auto watch_collisions = [&] {
-    if (collided) return;
-    for (int i = 0; i < d->ncon; ++i) {
-      const mjContact& c = d->contact[i];
-      if (robot[c.geom1] == robot[c.geom2] || c.dist > -p.penetration) continue;
-      const int other = robot[c.geom1] ? c.geom2 : c.geom1;
-      if (r.target && world.object_of_geom(other) == r.target) continue;
-      collided = true;
-      const char* n = mj_id2name(m, mjOBJ_GEOM, other);
-      collided_with = n ? n : "geom " + std::to_string(other);
-      return;
-    }
-  };
-  auto none = [] {};
-  const PlacedObject* target =
-      r.target ? &world.objects()[static_cast<size_t>(r.target - 1)] : nullptr;
-  const Eigen::Vector3d target_start =
-      target ? Eigen::Vector3d(world.object_pose(*target).translation()) : Eigen::Vector3d::Zero();
-
-  arm.set_gripper(p.open_ctrl);
-  arm.follow(to_pre->waypoints, p.joint_speed, 0.2, watch_collisions);
-  const std::vector<JointVector>& in = plan.approach;
-  // Cartesian moves in 8 segments of known length: timed by the approach speed.
-  const double approach_seg = -(p.motion.pregrasp / 8) / p.approach_speed;
-  const double lift_seg = -(p.motion.lift / 8) / p.approach_speed;
-  arm.follow(in, approach_seg, 0.2, watch_collisions);
-  const bool pushed =
-      target && (world.object_pose(*target).translation() - target_start).norm() > p.push_tolerance;
-  arm.gripper_to(p.close_ctrl, p.close_time, in.back(), none);
-  r.held = detail::held_object(world);
-  Eigen::Isometry3d T_hand_obj0 = Eigen::Isometry3d::Identity();
-  const PlacedObject* held = r.held ? &world.objects()[static_cast<size_t>(r.held - 1)] : nullptr;
-  bool lifted = false, carried = false;
-  const double held_z0 = held ? world.object_pose(*held).translation().z() : 0.0;
-  if (held)
-    T_hand_obj0 = body_pose(world, arm.addresses().link6_body).inverse() * world.object_pose(*held);
-  if (held) {
-    arm.follow(plan.lift, lift_seg, 0.1, none);
-    const double rise = world.object_pose(*held).translation().z() - held_z0;
-    lifted = rise > 0.5 * p.motion.lift && detail::touched_by_both_fingers(world, r.held);
-    arm.follow(to_box->waypoints, p.joint_speed, 0.3, none);
-    carried = detail::touched_by_both_fingers(world, r.held);
-    const Eigen::Isometry3d T_hand_obj1 =
-        body_pose(world, arm.addresses().link6_body).inverse() * world.object_pose(*held);
-    r.slip = (T_hand_obj1.translation() - T_hand_obj0.translation()).norm();
-  }
-  arm.gripper_to(0.0, p.open_time, held ? *q_drop : in.back(), none);
-  if (p.kinematic_return) {
-    if (held) {
-      // Wait at the drop pose until the released object rests (in the box, on its rim or on the
-      // floor), at least settle_time.
-      const int n_rest = std::max(1, static_cast<int>(std::ceil(p.rest_time / m->opt.timestep)));
-      const int n_min = static_cast<int>(std::ceil(p.settle_time / m->opt.timestep));
-      const int n_max = static_cast<int>(std::ceil(p.max_rest_wait / m->opt.timestep));
-      int calm = 0;
-      for (int k = 0; k < n_max && !(k >= n_min && calm >= n_rest); ++k) {
-        arm.step(*q_drop, JointVector::Zero(), none);
-        const mjtNum* v = d->qvel + held->qvel_adr;
-        const double lin = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]),
-                     ang = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5]);
-        calm = lin < p.rest_speed && ang < 10 * p.rest_speed ? calm + 1 : 0;
-      }
-    } else {
-      // Back out along the approach (the fingers may still drag something), then home.
-      std::vector<JointVector> out(in.rbegin(), in.rend());
-      arm.follow(out, approach_seg, 0.0, none);
-    }
-    set_arm_joints(world, q_park);
-  } else if (held) {
-    arm.follow(to_park->waypoints, p.joint_speed, p.settle_time, none);
-  } else {
-    // Back out along the approach, then home.
-    std::vector<JointVector> out(in.rbegin(), in.rend());
-    arm.follow(out, approach_seg, 0.0, none);
-    const auto home =
-        plan_joint_path(ArmCollisionChecker(world), arm.q(), q_park, lo, hi, seed + 3, p.planner);
-    arm.follow(home ? home->waypoints : std::vector<JointVector>{arm.q(), q_park}, p.joint_speed,
-               p.settle_time, none);
-  }
-  r.sim_time = arm.time();
-
-  if (held && object_in_box(world, *held)) {
-    r.outcome = bench::Outcome::Success;
-  } else if (collided) {
-    r.outcome = bench::Outcome::CollidedOnApproach;
-    r.detail = "pressed into " + collided_with;
-  } else if (pushed) {
-    r.outcome = bench::Outcome::TouchedBeforeClosing;
-  } else if (!held) {
-    r.outcome = bench::Outcome::ClosedOnNothing;
-  } else {
-    r.outcome = bench::Outcome::DroppedWhileCarrying;
-    r.detail = !lifted    ? "not lifted with the hand"
-               : !carried ? "fell out while carried"
-                          : "released but missed the box";
-  }
+  r.used_planner = plan.to_pre.planned || plan.to_box.planned || plan.to_park.planned;
+  Attempt a(world, plan, q_park, seed, p, r);
+  a.set_limits(kin.lower(), kin.upper());
+  a.approach();
+  a.close_lift_carry();
+  a.release_and_return();
+  a.judge();
   return r;
 }
 

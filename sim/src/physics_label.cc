@@ -65,155 +65,144 @@ Eigen::Isometry3d release_pose(const World& world, const Eigen::Isometry3d& T_fr
 
 }  // namespace
 
-PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperGeometry& g,
-                           const PhysicsLabelParams& p) {
-  const mjModel* m = world.model();
-  mjData* d = world.data();
-  const int hand = mj_name2id(m, mjOBJ_BODY, "kg2_hand");
-  const int target_body = mj_name2id(m, mjOBJ_BODY, "hand_target");
-  const int grip = mj_name2id(m, mjOBJ_ACTUATOR, "gripper");
-  if (hand < 0 || target_body < 0 || grip < 0 || m->body_mocapid[target_body] < 0)
-    throw Error(
-        "physics label: the world has no free KG-2 (build it with WorldOptions::free_hand)");
-  const int mocap = m->body_mocapid[target_body];
+namespace {
 
-  PhysicsLabel out;
-  out.target = grasp_target(world, c.T_world_hand, g);
-  if (out.target == 0 && p.aimed_only) {
-    out.outcome = "no target";
-    return out;
+// One labelling trial with the free KG-2 driven by its mocap target (the steps of the file
+// comment), phase by phase; each phase returns false when the trial has its outcome.
+class FreeHandTrial {
+ public:
+  FreeHandTrial(World& world, const GraspCandidate& c, const GripperGeometry& g,
+                const PhysicsLabelParams& p, PhysicsLabel& out)
+      : w_(world), g_(g), p_(p), out_(out), m_(world.model()), d_(world.data()) {
+    hand_ = mj_name2id(m_, mjOBJ_BODY, "kg2_hand");
+    const int target_body = mj_name2id(m_, mjOBJ_BODY, "hand_target");
+    grip_ = mj_name2id(m_, mjOBJ_ACTUATOR, "gripper");
+    if (hand_ < 0 || target_body < 0 || grip_ < 0 || m_->body_mocapid[target_body] < 0)
+      throw Error(
+          "physics label: the world has no free KG-2 (build it with WorldOptions::free_hand)");
+    mocap_ = m_->body_mocapid[target_body];
+    T_grasp_ = hand_base_pose(c.T_world_hand, g);
+    T_pre_ = T_grasp_;
+    T_pre_.translation() -= p.motion.pregrasp * c.T_world_hand.linear().col(0);
   }
 
-  const Eigen::Isometry3d T_grasp = hand_base_pose(c.T_world_hand, g);
-  const Eigen::Vector3d approach = c.T_world_hand.linear().col(0);
-  Eigen::Isometry3d T_pre = T_grasp;
-  T_pre.translation() -= p.motion.pregrasp * approach;
-  auto set_target = [&](const Eigen::Isometry3d& T) {
-    const Eigen::Quaterniond q(T.linear());
-    for (int k = 0; k < 3; ++k) d->mocap_pos[3 * mocap + k] = T.translation()[k];
-    d->mocap_quat[4 * mocap + 0] = q.w();
-    d->mocap_quat[4 * mocap + 1] = q.x();
-    d->mocap_quat[4 * mocap + 2] = q.y();
-    d->mocap_quat[4 * mocap + 3] = q.z();
-  };
   // The pre-shape (hand_frame.h): fingers placed at it, at rest, and held there by the actuator.
-  d->ctrl[grip] = p.open_ctrl;
-  for (const char* name : {"finger_1", "finger_2", "finger_tip_1", "finger_tip_2"}) {
-    const int j = mj_name2id(m, mjOBJ_JOINT, name);
-    if (j < 0) throw Error(std::string("physics label: the free KG-2 has no joint ") + name);
-    const bool tip = std::string(name).find("tip") != std::string::npos;
-    d->qpos[m->jnt_qposadr[j]] = tip ? 0.0 : p.open_ctrl;  // tips unbent
-    d->qvel[m->jnt_dofadr[j]] = 0.0;
+  void preshape() {
+    d_->ctrl[grip_] = p_.open_ctrl;
+    for (const char* name : {"finger_1", "finger_2", "finger_tip_1", "finger_tip_2"}) {
+      const int j = mj_name2id(m_, mjOBJ_JOINT, name);
+      if (j < 0) throw Error(std::string("physics label: the free KG-2 has no joint ") + name);
+      const bool tip = std::string(name).find("tip") != std::string::npos;
+      d_->qpos[m_->jnt_qposadr[j]] = tip ? 0.0 : p_.open_ctrl;  // tips unbent
+      d_->qvel[m_->jnt_dofadr[j]] = 0.0;
+    }
   }
 
   // Step 2: the approach swept kinematically with the fingers as they are (open), against
   // everything but the target.
-  if (p.sweep_poses > 0) {
-    std::vector<char> own(static_cast<size_t>(m->ngeom), 0);
-    for (int gi = 0; gi < m->ngeom; ++gi)
-      for (int b = m->geom_bodyid[gi]; b > 0; b = m->body_parentid[b])
-        if (b == hand) own[static_cast<size_t>(gi)] = 1;
-    for (int k = 0; k < p.sweep_poses; ++k) {
-      const double s = p.sweep_poses == 1 ? 1.0 : static_cast<double>(k) / (p.sweep_poses - 1);
-      Eigen::Isometry3d T = T_grasp;
-      T.translation() = (1 - s) * T_pre.translation() + s * T_grasp.translation();
-      set_free_hand_pose(world, T);
-      mj_fwdPosition(m, d);
-      for (int i = 0; i < d->ncon; ++i) {
-        const mjContact& con = d->contact[i];
+  bool sweep_approach() {
+    if (p_.sweep_poses <= 0) return true;
+    std::vector<char> own(static_cast<size_t>(m_->ngeom), 0);
+    for (int gi = 0; gi < m_->ngeom; ++gi)
+      for (int b = m_->geom_bodyid[gi]; b > 0; b = m_->body_parentid[b])
+        if (b == hand_) own[static_cast<size_t>(gi)] = 1;
+    for (int k = 0; k < p_.sweep_poses; ++k) {
+      const double s = p_.sweep_poses == 1 ? 1.0 : static_cast<double>(k) / (p_.sweep_poses - 1);
+      Eigen::Isometry3d T = T_grasp_;
+      T.translation() = (1 - s) * T_pre_.translation() + s * T_grasp_.translation();
+      set_free_hand_pose(w_, T);
+      mj_fwdPosition(m_, d_);
+      for (int i = 0; i < d_->ncon; ++i) {
+        const mjContact& con = d_->contact[i];
         const bool a = own[static_cast<size_t>(con.geom1)], b = own[static_cast<size_t>(con.geom2)];
-        if (a == b || con.dist > -p.penetration) continue;
+        if (a == b || con.dist > -p_.penetration) continue;
         const int other = a ? con.geom2 : con.geom1;
-        if (out.target && world.object_of_geom(other) == out.target) continue;
-        out.outcome = "collided on approach";
-        const char* name = mj_id2name(m, mjOBJ_GEOM, other);
-        const char* mine = mj_id2name(m, mjOBJ_GEOM, a ? con.geom1 : con.geom2);
-        out.detail = std::string(mine ? mine : "hand") + " pressed into " +
-                     (name ? name : "geom " + std::to_string(other)) + " at " +
-                     std::to_string((1 - s) * p.motion.pregrasp) + " m before the grasp pose";
-        return out;
+        if (out_.target && w_.object_of_geom(other) == out_.target) continue;
+        out_.outcome = "collided on approach";
+        const char* name = mj_id2name(m_, mjOBJ_GEOM, other);
+        const char* mine = mj_id2name(m_, mjOBJ_GEOM, a ? con.geom1 : con.geom2);
+        out_.detail = std::string(mine ? mine : "hand") + " pressed into " +
+                      (name ? name : "geom " + std::to_string(other)) + " at " +
+                      std::to_string((1 - s) * p_.motion.pregrasp) + " m before the grasp pose";
+        return false;
       }
     }
+    return true;
   }
 
-  // Start at the pre-grasp pose, fingers open, at rest.
-  set_target(T_pre);
-  set_free_hand_pose(world, T_pre);
-  mj_forward(m, d);
-  const double dt = m->opt.timestep;
-  auto run = [&](double seconds, auto&& each) {
-    const int n = static_cast<int>(std::ceil(seconds / dt));
-    for (int i = 0; i < n; ++i) {
-      each(static_cast<double>(i + 1) / n);
-      mj_step(m, d);
+  // From the pre-grasp pose, at rest, in to the grasp pose. Step 3: the execution fails an
+  // attempt whose target moved before the fingers closed.
+  bool approach() {
+    set_target(T_pre_);
+    set_free_hand_pose(w_, T_pre_);
+    mj_forward(m_, d_);
+    for (const auto& o : w_.objects()) start_.push_back(w_.object_pose(o).translation());
+    run(0.1, [](double) {});  // let the weld catch the start pose
+    run(p_.approach_time, [&](double s) {
+      Eigen::Isometry3d T = T_grasp_;
+      T.translation() = (1 - s) * T_pre_.translation() + s * T_grasp_.translation();
+      set_target(T);
+    });
+    if (out_.target && p_.push_tolerance > 0 &&
+        (w_.object_pose(object_at(out_.target)).translation() -
+         start_[static_cast<size_t>(out_.target - 1)])
+                .norm() > p_.push_tolerance) {
+      out_.outcome = "touched before closing";
+      return false;
     }
-  };
-  auto touching = [&](int object_id) { return detail::touched_by_both_fingers(world, object_id); };
-  std::vector<Eigen::Vector3d> start;
-  for (const auto& o : world.objects()) start.push_back(world.object_pose(o).translation());
-  auto object_at = [&](int id) -> const PlacedObject& {
-    return world.objects()[static_cast<size_t>(id - 1)];
-  };
+    return true;
+  }
 
-  run(0.1, [&](double) {});  // let the weld catch the start pose
-  run(p.approach_time, [&](double s) {
-    Eigen::Isometry3d T = T_grasp;
-    T.translation() = (1 - s) * T_pre.translation() + s * T_grasp.translation();
-    set_target(T);
-  });
-  // Step 3: the execution fails an attempt whose target moved before the fingers closed.
-  if (out.target && p.push_tolerance > 0 &&
-      (world.object_pose(object_at(out.target)).translation() -
-       start[static_cast<size_t>(out.target - 1)])
-              .norm() > p.push_tolerance) {
-    out.outcome = "touched before closing";
-    return out;
-  }
-  run(p.close_time, [&](double s) { d->ctrl[grip] = s * p.close_ctrl; });
-  int held = 0;
-  if (p.aimed_only) {
-    if (touching(out.target)) held = out.target;
-  } else {
-    for (const auto& o : world.objects())
-      if (touching(o.id)) held = o.id;
-  }
-  if (held == 0) {
+  // Close the fingers; held: the target (aimed_only) or any object both fingers touch.
+  bool close() {
+    run(p_.close_time, [&](double s) { d_->ctrl[grip_] = s * p_.close_ctrl; });
+    if (p_.aimed_only) {
+      if (touching(out_.target)) held_ = out_.target;
+    } else {
+      for (const auto& o : w_.objects())
+        if (touching(o.id)) held_ = o.id;
+    }
+    if (held_ != 0) return true;
     bool other = false;
-    for (const auto& o : world.objects()) other = other || touching(o.id);
-    out.outcome = other ? "closed on another object" : "closed on nothing";
-    return out;
+    for (const auto& o : w_.objects()) other = other || touching(o.id);
+    out_.outcome = other ? "closed on another object" : "closed on nothing";
+    return false;
   }
-  Eigen::Isometry3d T_top = T_grasp;
-  T_top.translation().z() += p.motion.lift;
-  run(p.lift_time, [&](double s) {
-    Eigen::Isometry3d T = T_grasp;
-    T.translation() = (1 - s) * T_grasp.translation() + s * T_top.translation();
-    set_target(T);
-  });
-  run(p.hold_time, [&](double) {});
-  // Lifted: the target rose with the hand and is still between the fingers (judged here, before
-  // the carry takes it down to the box).
-  out.object = held;
-  out.object_rise = world.object_pose(object_at(held)).translation().z() -
-                    start[static_cast<size_t>(held - 1)].z();
-  const bool lifted = out.object_rise >= p.min_rise && touching(held);
-  if (lifted && p.carry) {
-    // Step 4: to the release pose as the arm's planned transit goes — clear of the field and the
-    // box walls (plan_grasp checks that path against the scene): up to a safe height while
-    // turning, across, then down; each leg on a cubic profile (the arm accelerates and brakes the
-    // same way), then held before the fingers would open.
+
+  // Straight up by the lift and held there. Lifted: the object rose with the hand and is still
+  // between the fingers (judged here, before the carry takes it down to the box).
+  bool lift() {
+    T_top_ = T_grasp_;
+    T_top_.translation().z() += p_.motion.lift;
+    run(p_.lift_time, [&](double s) {
+      Eigen::Isometry3d T = T_grasp_;
+      T.translation() = (1 - s) * T_grasp_.translation() + s * T_top_.translation();
+      set_target(T);
+    });
+    run(p_.hold_time, [](double) {});
+    out_.object = held_;
+    out_.object_rise = w_.object_pose(object_at(held_)).translation().z() -
+                       start_[static_cast<size_t>(held_ - 1)].z();
+    return out_.object_rise >= p_.min_rise && touching(held_);
+  }
+
+  // Step 4: to the release pose as the arm's planned transit goes — clear of the field and the
+  // box walls (plan_grasp checks that path against the scene): up to a safe height while
+  // turning, across, then down; each leg on a cubic profile (the arm accelerates and brakes the
+  // same way), then held before the fingers would open.
+  void carry() {
     const Eigen::Isometry3d T_rel_hand = release_pose(
-        world, T_top * T_link6_hand(g), p.drop_height);  // T_top is the base; hand frame here
-    const Eigen::Isometry3d T_rel = hand_base_pose(T_rel_hand, g);
+        w_, T_top_ * T_link6_hand(g_), p_.drop_height);  // T_top is the base; hand frame here
+    const Eigen::Isometry3d T_rel = hand_base_pose(T_rel_hand, g_);
     const double z_safe =
-        std::max(T_top.translation().z(), T_rel.translation().z()) + p.carry_clearance;
-    const Eigen::Quaterniond q0(T_top.linear()), q1(T_rel.linear());
-    const Eigen::Vector3d a0 = T_top.translation(), a1(a0.x(), a0.y(), z_safe),
+        std::max(T_top_.translation().z(), T_rel.translation().z()) + p_.carry_clearance;
+    const Eigen::Quaterniond q0(T_top_.linear()), q1(T_rel.linear());
+    const Eigen::Vector3d a0 = T_top_.translation(), a1(a0.x(), a0.y(), z_safe),
                           a2(T_rel.translation().x(), T_rel.translation().y(), z_safe),
                           a3 = T_rel.translation();
     auto leg = [&](double share, const Eigen::Vector3d& from, const Eigen::Vector3d& to,
                    double turn0, double turn1) {
-      run(share * p.carry_time, [&](double s) {
+      run(share * p_.carry_time, [&](double s) {
         const double h = s * s * (3 - 2 * s);
         Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
         T.linear() = q0.slerp(turn0 + h * (turn1 - turn0), q1).toRotationMatrix();
@@ -224,10 +213,60 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
     leg(0.3, a0, a1, 0.0, 0.5);
     leg(0.5, a1, a2, 0.5, 1.0);
     leg(0.2, a2, a3, 1.0, 1.0);
-    run(p.hold_time, [&](double) {});
+    run(p_.hold_time, [](double) {});
   }
+
   // Carried: over the box, still between both fingers (opening there drops it in).
-  out.success = lifted && touching(held);
+  bool holding() const { return touching(held_); }
+
+ private:
+  void set_target(const Eigen::Isometry3d& T) {
+    const Eigen::Quaterniond q(T.linear());
+    for (int k = 0; k < 3; ++k) d_->mocap_pos[3 * mocap_ + k] = T.translation()[k];
+    d_->mocap_quat[4 * mocap_ + 0] = q.w();
+    d_->mocap_quat[4 * mocap_ + 1] = q.x();
+    d_->mocap_quat[4 * mocap_ + 2] = q.y();
+    d_->mocap_quat[4 * mocap_ + 3] = q.z();
+  }
+  // Steps the physics for `seconds`, calling each(s) with s the share done before each step.
+  template <class F>
+  void run(double seconds, F&& each) {
+    const int n = static_cast<int>(std::ceil(seconds / m_->opt.timestep));
+    for (int i = 0; i < n; ++i) {
+      each(static_cast<double>(i + 1) / n);
+      mj_step(m_, d_);
+    }
+  }
+  bool touching(int object_id) const { return detail::touched_by_both_fingers(w_, object_id); }
+  const PlacedObject& object_at(int id) const { return w_.objects()[static_cast<size_t>(id - 1)]; }
+
+  World& w_;
+  const GripperGeometry& g_;
+  const PhysicsLabelParams& p_;
+  PhysicsLabel& out_;
+  const mjModel* m_;
+  mjData* d_;
+  int hand_ = -1, grip_ = -1, mocap_ = -1, held_ = 0;
+  Eigen::Isometry3d T_grasp_, T_pre_, T_top_;
+  std::vector<Eigen::Vector3d> start_;  // object positions at the start of the approach
+};
+
+}  // namespace
+
+PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperGeometry& g,
+                           const PhysicsLabelParams& p) {
+  PhysicsLabel out;
+  FreeHandTrial trial(world, c, g, p, out);
+  out.target = grasp_target(world, c.T_world_hand, g);
+  if (out.target == 0 && p.aimed_only) {
+    out.outcome = "no target";
+    return out;
+  }
+  trial.preshape();
+  if (!trial.sweep_approach() || !trial.approach() || !trial.close()) return out;
+  const bool lifted = trial.lift();
+  if (lifted && p.carry) trial.carry();
+  out.success = lifted && trial.holding();
   out.outcome = out.success ? "lifted" : lifted ? "dropped while carried" : "dropped";
   return out;
 }
