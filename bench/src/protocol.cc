@@ -2,47 +2,33 @@
 
 #include <chrono>
 
+#include "vgrasp/core/enum_names.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/random.h"
+#include "vgrasp/core/timing.h"
 
 namespace vgrasp::bench {
 
-const char* outcome_name(Outcome o) {
-  switch (o) {
-    case Outcome::Success:
-      return "success";
-    case Outcome::PlanningFailure:
-      return "planning failure";
-    case Outcome::CollidedOnApproach:
-      return "collided on approach";
-    case Outcome::TouchedBeforeClosing:
-      return "touched before closing";
-    case Outcome::ClosedOnNothing:
-      return "closed on nothing";
-    case Outcome::DroppedWhileCarrying:
-      return "dropped while carrying";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumName<Outcome> kOutcomeNames[] = {
+    {Outcome::Success, "success"},
+    {Outcome::PlanningFailure, "planning failure"},
+    {Outcome::CollidedOnApproach, "collided on approach"},
+    {Outcome::TouchedBeforeClosing, "touched before closing"},
+    {Outcome::ClosedOnNothing, "closed on nothing"},
+    {Outcome::DroppedWhileCarrying, "dropped while carrying"}};
+constexpr EnumName<Protocol> kProtocolNames[] = {
+    {Protocol::Paper, "paper"}, {Protocol::Thesis, "thesis"}, {Protocol::Vgn, "vgn"}};
+}  // namespace
+
+const char* outcome_name(Outcome o) { return enum_name(o, kOutcomeNames); }
 
 Protocol protocol_from_name(const std::string& n) {
-  if (n == "paper") return Protocol::Paper;
-  if (n == "thesis") return Protocol::Thesis;
-  if (n == "vgn") return Protocol::Vgn;
-  throw Error("protocol: unknown name '" + n + "' (expected paper, thesis or vgn)");
+  if (const auto p = enum_from_name(n, kProtocolNames)) return *p;
+  throw Error("protocol: unknown name '" + n + "' (expected " + enum_names(kProtocolNames) + ")");
 }
 
-const char* protocol_name(Protocol p) {
-  switch (p) {
-    case Protocol::Paper:
-      return "paper";
-    case Protocol::Thesis:
-      return "thesis";
-    case Protocol::Vgn:
-      return "vgn";
-  }
-  return "?";
-}
+const char* protocol_name(Protocol p) { return enum_name(p, kProtocolNames); }
 
 std::string StageSpec::id() const {
   return background + "-" + std::to_string(cameras) + "cam-" + detector_name(detector);
@@ -58,9 +44,6 @@ void ExperimentParams::validate() const {
 }
 
 namespace {
-
-using clk = std::chrono::steady_clock;
-double since(clk::time_point t) { return std::chrono::duration<double>(clk::now() - t).count(); }
 
 // One round played by the protocol: the records it writes, the counters that end it.
 class RoundPlay {
@@ -156,7 +139,7 @@ class RoundPlay {
 
   Step detect_and_execute(int trial, int detection) {
     Rng rng(seed_, 1000 + 16 * static_cast<uint64_t>(trial) + static_cast<uint64_t>(detection));
-    const auto t0 = clk::now();
+    const auto t0 = Clock::now();
     std::unique_ptr<GraspScorer> oracle;
     const DetectionContext ctx = context(oracle);
     const Detection d = det_.detect(obs_.frames, be_.kinematics(), be_.joints(), rng, ctx);
@@ -165,7 +148,7 @@ class RoundPlay {
     tim.round = round_;
     tim.trial = trial;
     tim.detection = detection;
-    tim.seconds_detection = since(t0);
+    tim.seconds_detection = seconds_since(t0);
     tim.seconds_perception = d.stages.seconds_perception;
     tim.seconds_images = d.stages.seconds_images;
     tim.seconds_classifier = d.stages.seconds_classifier;
@@ -186,7 +169,7 @@ class RoundPlay {
       ++empty_in_row_;
     } else {
       rec.grasp = grasp_record(*d.best);
-      const auto te = clk::now();
+      const auto te = Clock::now();
       AttemptResult a;
       try {
         a = be_.execute(*d.best);
@@ -195,7 +178,7 @@ class RoundPlay {
         log_.timings.push_back(tim);
         return Step::Fault;
       }
-      tim.seconds_execution_wall = since(te);
+      tim.seconds_execution_wall = seconds_since(te);
       rec.outcome = outcome_name(a.outcome);
       rec.detail = a.detail;
       rec.robot_seconds = a.execution_seconds;

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "vgrasp/core/enum_names.h"
 #include "vgrasp/core/error.h"
 
 using nlohmann::json;
@@ -30,10 +31,14 @@ StageSpec stage_from(const json& j) {
   return s;
 }
 
+constexpr EnumName<TrialEvent> kEventNames[] = {{TrialEvent::Round, "round"},
+                                                {TrialEvent::NoGrasp, "no grasp"},
+                                                {TrialEvent::PlanningFailure, "planning failure"},
+                                                {TrialEvent::Attempt, "attempt"},
+                                                {TrialEvent::Fault, "fault"}};
+
 TrialEvent event_from(const std::string& e) {
-  for (TrialEvent k : {TrialEvent::Round, TrialEvent::NoGrasp, TrialEvent::PlanningFailure,
-                       TrialEvent::Attempt, TrialEvent::Fault})
-    if (e == trial_event_name(k)) return k;
+  if (const auto k = enum_from_name(e, kEventNames)) return *k;
   throw Error("unknown event '" + e + "'");
 }
 
@@ -66,21 +71,7 @@ StageSpec stage_at(const json& j, const std::string& file, int line_no) {
 
 }  // namespace
 
-const char* trial_event_name(TrialEvent e) {
-  switch (e) {
-    case TrialEvent::Round:
-      return "round";
-    case TrialEvent::NoGrasp:
-      return "no grasp";
-    case TrialEvent::PlanningFailure:
-      return "planning failure";
-    case TrialEvent::Attempt:
-      return "attempt";
-    case TrialEvent::Fault:
-      return "fault";
-  }
-  return "?";
-}
+const char* trial_event_name(TrialEvent e) { return enum_name(e, kEventNames); }
 
 namespace {
 

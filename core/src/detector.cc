@@ -6,34 +6,25 @@
 #include <numeric>
 #include <thread>
 
+#include "vgrasp/core/enum_names.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/param_fields.h"
+#include "vgrasp/core/timing.h"
 
 namespace vgrasp {
 
 namespace {
-using clk = std::chrono::steady_clock;
-double since(clk::time_point t) { return std::chrono::duration<double>(clk::now() - t).count(); }
+constexpr EnumName<DetectorKind> kDetectorNames[] = {{DetectorKind::VCloud, "vcloud"},
+                                                     {DetectorKind::Gpd, "gpd"},
+                                                     {DetectorKind::GpdHeuristic, "gpd-heuristic"}};
 }  // namespace
 
 DetectorKind detector_from_name(const std::string& n) {
-  if (n == "vcloud") return DetectorKind::VCloud;
-  if (n == "gpd") return DetectorKind::Gpd;
-  if (n == "gpd-heuristic") return DetectorKind::GpdHeuristic;
-  throw Error("detector: unknown name '" + n + "' (expected vcloud, gpd or gpd-heuristic)");
+  if (const auto k = enum_from_name(n, kDetectorNames)) return *k;
+  throw Error("detector: unknown name '" + n + "' (expected " + enum_names(kDetectorNames) + ")");
 }
 
-const char* detector_name(DetectorKind k) {
-  switch (k) {
-    case DetectorKind::VCloud:
-      return "vcloud";
-    case DetectorKind::Gpd:
-      return "gpd";
-    case DetectorKind::GpdHeuristic:
-      return "gpd-heuristic";
-  }
-  return "?";
-}
+const char* detector_name(DetectorKind k) { return enum_name(k, kDetectorNames); }
 
 void DetectorParams::validate() const {
   check_fields(*this, "detector");
@@ -57,7 +48,7 @@ class Selection {
  public:
   Selection(DetectorKind kind, const DetectorParams& p, const Kinematics& kin,
             const JointVector& current, const GraspScorer& scorer, const PerceptionResult& res,
-            Detection& out, clk::time_point t0)
+            Detection& out, Clock::time_point t0)
       : kind_(kind),
         p_(p),
         g_(p.perception.gripper),
@@ -71,7 +62,7 @@ class Selection {
 
   Detection finish(const char* lost) {
     st_.lost_at = lost;
-    st_.seconds_total = since(t0_);
+    st_.seconds_total = seconds_since(t0_);
     return out_;
   }
 
@@ -79,14 +70,14 @@ class Selection {
   // the detector's ranking without its score term, until the scorer has K positives; the
   // ranking then chooses among those.
   Detection costly_scorer_first() {
-    auto t = clk::now();
+    auto t = Clock::now();
     std::vector<GraspCandidate> ok;
     std::vector<GraspIk> iks;
     reachable_of(res_.survivors, ok, iks);
     for (auto& c : ok) c.score = 1.f;  // the score term is left out of the first ranking
     st_.reachable = static_cast<int>(ok.size());
     if (ok.empty()) {
-      st_.seconds_selection = since(t);
+      st_.seconds_selection = seconds_since(t);
       return finish("reachability");
     }
     std::vector<CostTerms> terms;
@@ -100,7 +91,7 @@ class Selection {
       ranked.push_back(ok[i]);
       ranked_iks.push_back(iks[i]);
     }
-    st_.seconds_selection = since(t);
+    st_.seconds_selection = seconds_since(t);
     return score_and_choose(ranked, ranked_iks);
   }
 
@@ -110,11 +101,11 @@ class Selection {
   // only reachable survivors. Filtering keeps the order, the ranking gets the same list, the
   // first maximum is the same candidate (tests/sim/test_fast_paths.cc).
   Detection reachability_first() {
-    const auto t = clk::now();
+    const auto t = Clock::now();
     std::vector<GraspCandidate> ok;
     std::vector<GraspIk> iks;
     reachable_of(res_.survivors, ok, iks);
-    st_.seconds_selection = since(t);
+    st_.seconds_selection = seconds_since(t);
     if (ok.empty()) return finish("reachability");
     Detection d = score_and_choose(ok, iks);
     d.stages.reachable = d.stages.classified_good;  // positive and reachable
@@ -124,10 +115,10 @@ class Selection {
   // The paper's order: step VI scores every survivor and keeps scores > 0 (§2.1 VI); step VII
   // tests feasibility, then ranks.
   Detection paper_order() {
-    auto t = clk::now();
+    auto t = Clock::now();
     ScorerStats ss;
     const std::vector<float> scores = scorer_.score(res_.survivors, res_, &ss);
-    note_scoring(ss, since(t));
+    note_scoring(ss, seconds_since(t));
     std::vector<GraspCandidate> good;
     for (size_t i = 0; i < res_.survivors.size(); ++i)
       if (scores[i] > 0.f) {
@@ -136,7 +127,7 @@ class Selection {
       }
     st_.classified_good = static_cast<int>(good.size());
     if (good.empty()) return finish("classifier");
-    t = clk::now();
+    t = Clock::now();
     if (kind_ == DetectorKind::Gpd) {
       best_reachable_score(good);
     } else {
@@ -146,7 +137,7 @@ class Selection {
       st_.reachable = static_cast<int>(ok.size());
       if (!ok.empty()) choose(ok, iks);
     }
-    st_.seconds_selection = since(t);
+    st_.seconds_selection = seconds_since(t);
     if (!out_.best) return finish("reachability");
     return finish("");
   }
@@ -269,11 +260,11 @@ class Selection {
   // (score > 0, paper §2.1 VI), each carrying its score.
   Detection score_and_choose(const std::vector<GraspCandidate>& c,
                              const std::vector<GraspIk>& iks) {
-    auto t = clk::now();
+    auto t = Clock::now();
     ScorerStats ss;
     const std::vector<float> scores = scorer_.score(c, res_, &ss);
-    note_scoring(ss, since(t));
-    t = clk::now();
+    note_scoring(ss, seconds_since(t));
+    t = Clock::now();
     std::vector<GraspCandidate> good;
     std::vector<GraspIk> good_iks;
     for (size_t i = 0; i < c.size(); ++i)
@@ -285,7 +276,7 @@ class Selection {
     st_.classified_good = static_cast<int>(good.size());
     if (good.empty()) return finish("classifier");
     choose(good, good_iks);  // ties (all gpd scores equal) keep the given order
-    st_.seconds_selection += since(t);
+    st_.seconds_selection += seconds_since(t);
     return finish("");
   }
 
@@ -298,7 +289,7 @@ class Selection {
   const PerceptionResult& res_;
   Detection& out_;
   DetectionStages& st_;
-  const clk::time_point t0_;
+  const Clock::time_point t0_;
 };
 
 }  // namespace
@@ -306,7 +297,7 @@ class Selection {
 Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& kin,
                            const JointVector& current, Rng& rng,
                            const DetectionContext& ctx) const {
-  const auto t0 = clk::now();
+  const auto t0 = Clock::now();
   const GraspScorer& scorer = ctx.scorer ? *ctx.scorer : scorer_;
   Detection out;
   DetectionStages& st = out.stages;
@@ -316,7 +307,7 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
   pp.candidates.background = ctx.background;
   const PerceptionResult res = perceive(frames, pp, rng);
   out.perception = res.report;
-  st.seconds_perception = since(t0);
+  st.seconds_perception = seconds_since(t0);
   st.poses = res.report.poses;
   st.candidates = static_cast<int>(res.candidates.size());
   {

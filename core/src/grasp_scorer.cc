@@ -7,13 +7,9 @@
 #include "vgrasp/core/classifier.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/grasp_image.h"
+#include "vgrasp/core/timing.h"
 
 namespace vgrasp {
-
-namespace {
-using clk = std::chrono::steady_clock;
-double since(clk::time_point t) { return std::chrono::duration<double>(clk::now() - t).count(); }
-}  // namespace
 
 void check_scorer_name(const std::string& n) {
   if (n == "onnx" || n == "oracle-geometric" || n == "oracle-physics") return;
@@ -29,7 +25,7 @@ ClassifierScorer::ClassifierScorer(const GraspClassifier& classifier, const Grip
 
 std::vector<float> ClassifierScorer::score(const std::vector<GraspCandidate>& cands,
                                            const PerceptionResult& res, ScorerStats* stats) const {
-  auto t = clk::now();
+  auto t = Clock::now();
   const GraspImageMaker maker(res.mapped_cloud, res.normals, *res.map, g_, {});
   std::vector<GraspImage> images(cands.size());
   {
@@ -43,13 +39,13 @@ std::vector<float> ClassifierScorer::score(const std::vector<GraspCandidate>& ca
       });
     for (auto& th : pool) th.join();
   }
-  const double t_images = since(t);
-  t = clk::now();
+  const double t_images = seconds_since(t);
+  t = Clock::now();
   std::vector<float> scores = images.empty() ? std::vector<float>{} : clf_.score(images, batch_);
   if (stats) {
     stats->scored = static_cast<int>(cands.size());
     stats->seconds_images = t_images;
-    stats->seconds_scoring = since(t);
+    stats->seconds_scoring = seconds_since(t);
   }
   return scores;
 }
