@@ -44,9 +44,7 @@ HardwareConfig load_hardware_config(const std::string& path) {
     }
   }
   // Every other key but `cameras` is a field of HardwareConfig (unknown keys are errors).
-  YAML::Node rest = YAML::Clone(y);
-  for (const char* k : {"scene", "background_seed", "cameras"}) rest.remove(k);
-  world_model::read_fields(rest, path, "", c);
+  world_model::read_fields(y, path, "", c, {"scene", "background_seed", "cameras"});
   if (!(c.finger_closed > c.finger_open))
     throw input_error(path, "finger_closed",
                       "expected 0 <= finger_open < finger_closed <= 7000 turns (KG-2)");

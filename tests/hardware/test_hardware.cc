@@ -420,5 +420,11 @@ TEST(HardwareConfig, BadFilesNameTheFieldAndNeedNoRos) {
   expect_error(
       scene + "safety: {workspace_min: [1, 0, 0]}\ncameras:\n  - {name: c, calibration: x}\n",
       "workspace_min");
+  // Misspelt keys are errors naming the line and the dotted path (world_model/yaml_input.h).
+  expect_error(scene + "frame_timout: 3\ncameras:\n  - {name: c, calibration: x}\n",
+               "h.yaml:2: frame_timout: unknown key");
+  expect_error(scene + "safety:\n  max_joint_stp: 0.2\ncameras:\n  - {name: c, calibration: x}\n",
+               "h.yaml:3: safety.max_joint_stp: unknown key");
+  expect_error(scene + "cameras:\n  - {name: c, calibraton: x}\n", "cameras[0].calibraton");
   fs::remove_all(dir);
 }

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "vgrasp/core/error.h"
 #include "vgrasp/sim/world.h"
@@ -122,4 +123,39 @@ TEST(BadInput, ImpossibleParameters) {
   WorldOptions opt;
   opt.num_objects = 35;
   EXPECT_TRUE(mentions(error_of([&] { World w(cfg, pool, 1, opt); }), "pool.yaml", "34 objects"));
+}
+
+// The scene's settle and background sections and the rig's box and sensor sections are read by
+// the one field reader (world_model/yaml_input.h): a misspelt key names the file, line and path.
+TEST(BadInput, MisspeltSceneKeysNameTheFileLineAndDottedPath) {
+  const fs::path d = tmpdir();
+  auto scene = [&](const std::string& name, const std::string& extra) {
+    std::ofstream(d / name) << "name: x\nrig: " << kScenes << "rig_fig13.yaml\npool: " << kScenes
+                            << "../models/objects/pool.yaml\nbackground:\n  type: steps\n"
+                            << extra;
+    return (d / name).string();
+  };
+  const std::string bg = scene("bg_key.yaml", "  min_layer: 1\n");
+  EXPECT_TRUE(mentions(error_of([&] { load_scene(bg); }), bg + ":6", "background.min_layer"));
+  const std::string st = scene("settle_key.yaml", "settle:\n  max_tme: 3\n");
+  EXPECT_TRUE(mentions(error_of([&] { load_scene(st); }), st + ":7", "settle.max_tme"));
+  const std::string range = scene("settle_range.yaml", "settle:\n  max_redrops: -1\n");
+  EXPECT_TRUE(mentions(error_of([&] { load_scene(range); }), "settle.max_redrops", "0..1000"));
+  // The rig's box: a misspelt key inside it.
+  std::ifstream in(kScenes + "rig_fig13.yaml");
+  std::stringstream rig;
+  rig << in.rdbuf();
+  std::string text = rig.str();
+  const size_t at = text.find("box:");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(text.find('\n', at) + 1, "  centre: [0.3, -0.3, 0]\n");
+  std::string robot = "mjcf: ../models/";
+  for (size_t p = text.find(robot); p != std::string::npos; p = text.find(robot, p + 1))
+    text.replace(p, robot.size(), "mjcf: " + kScenes + "../models/");
+  std::ofstream(d / "rig_box.yaml") << text;
+  std::ofstream(d / "box_key.yaml")
+      << "name: x\nrig: " << (d / "rig_box.yaml").string() << "\npool: " << kScenes
+      << "../models/objects/pool.yaml\nbackground: {type: steps}\n";
+  EXPECT_TRUE(mentions(error_of([&] { load_scene((d / "box_key.yaml").string()); }), "rig_box.yaml",
+                       "box.centre"));
 }

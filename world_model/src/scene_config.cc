@@ -71,14 +71,7 @@ void load_rig(const std::string& path, SceneConfig& cfg) {
       throw input_error(path, f + ".resolution", "expected [width, height] in 16..4096 px");
     cfg.cameras.push_back(cs);
   }
-  if (r["box"]) {
-    const YAML::Node b = r["box"];
-    cfg.box.center = yu::get_vec3(b, "center", path, "box");
-    cfg.box.inner = yu::get_vec3(b, "inner", path, "box");
-    cfg.box.wall = yu::positive(b, "wall", path, "box");
-    if ((cfg.box.inner.array() <= 0).any())
-      throw input_error(path, "box.inner", "expected positive extents");
-  }
+  read_fields(r["box"], path, "box", cfg.box);
   read_fields(r["sensor"], path, "sensor", cfg.noise);
   if (!(cfg.noise.max_depth > cfg.noise.min_depth))
     throw input_error(path, "sensor.max_depth", "expected more than sensor.min_depth");
@@ -125,21 +118,11 @@ SceneConfig load_scene(const std::string& path) {
     if (b.cells_x < 1 || b.cells_y < 1 || b.cells_x > 20 || b.cells_y > 20)
       throw input_error(path, "background.cells", "expected [nx, ny] in 1..20");
   }
-  b.block = yu::get_vec3(bg, "block", path, "background", b.block);
-  if ((b.block.array() <= 0).any() || (b.block.array() > 0.5).any())
-    throw input_error(path, "background.block", "expected extents in metres, each in (0, 0.5]");
-  b.min_layers = yu::get_int(bg, "min_layers", path, "background", b.min_layers);
-  b.max_layers = yu::get_int(bg, "max_layers", path, "background", b.max_layers);
-  if (b.min_layers < 0 || b.max_layers < b.min_layers || b.max_layers > 10)
+  read_fields(bg, path, "background", b, {"type", "cells"});
+  if (b.max_layers < b.min_layers)
     throw input_error(path, "background.min_layers/max_layers", "expected 0 <= min <= max <= 10");
-  b.min_height = yu::get_double(bg, "min_height", path, "background", b.min_height);
-  b.max_height = yu::get_double(bg, "max_height", path, "background", b.max_height);
-  if (!(b.min_height > 0 && b.max_height >= b.min_height && b.max_height < 0.5))
+  if (b.max_height < b.min_height)
     throw input_error(path, "background.min_height/max_height", "expected 0 < min <= max < 0.5 m");
-  b.empty_probability =
-      yu::get_double(bg, "empty_probability", path, "background", b.empty_probability);
-  if (!(b.empty_probability >= 0 && b.empty_probability <= 1))
-    throw input_error(path, "background.empty_probability", "expected a probability in [0, 1]");
 
   read_fields(n["settle"], path, "settle", cfg.settle);
   load_rig(resolve(dir, yu::get_string(n, "rig", path, "")), cfg);

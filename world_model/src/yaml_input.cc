@@ -23,8 +23,9 @@ Error yaml_error(const std::string& file, const YAML::Node& n, const std::string
   return input_error(line >= 0 ? file + ":" + std::to_string(line + 1) : file, path, what);
 }
 
-YamlFieldReader::YamlFieldReader(const YAML::Node& map, std::string file, std::string prefix)
-    : map_(map), file_(std::move(file)), prefix_(std::move(prefix)) {
+YamlFieldReader::YamlFieldReader(const YAML::Node& map, std::string file, std::string prefix,
+                                 std::set<std::string> elsewhere)
+    : map_(map), file_(std::move(file)), prefix_(std::move(prefix)), taken_(std::move(elsewhere)) {
   if (!map_) return;
   if (!map_.IsMap()) throw yaml_error(file_, map_, prefix_, "expected a map of parameters");
   // yaml-cpp keeps both entries of a repeated key and answers lookups with the first: a repeated

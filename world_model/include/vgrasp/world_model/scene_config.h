@@ -57,12 +57,28 @@ struct Background {
   int min_layers = 0, max_layers = 3;           // steps: planks stacked per cell
   double min_height = 0.04, max_height = 0.12;  // pillars: standing block height range, m
   double empty_probability = 0.2;               // pillars: a cell left without a pillar
+  // The scene file's `background` keys besides `type` and `cells` (core/param_fields.h).
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.vector3("block", s.block, 1e-3, 0.5, "m, full extents of one block");
+    v.integer("min_layers", s.min_layers, 0, 10, "steps");
+    v.integer("max_layers", s.max_layers, 0, 10, "steps");
+    v.number("min_height", s.min_height, 1e-3, 0.5, "m, pillars");
+    v.number("max_height", s.max_height, 1e-3, 0.5, "m, pillars");
+    v.number("empty_probability", s.empty_probability, 0.0, 1.0, "pillars");
+  }
 };
 
 struct DropBox {
   Eigen::Vector3d center = {0.35, -0.35, 0.0};  // world, m (bottom centre)
   Eigen::Vector3d inner = {0.16, 0.16, 0.08};   // inner extents, m
   double wall = 0.006;                          // m
+  template <class S, class V>
+  static void fields(S& s, V& v) {
+    v.vector3("center", s.center, -2.0, 2.0, "m, world frame, bottom centre");
+    v.vector3("inner", s.inner, 1e-3, 1.0, "m, inner extents");
+    v.number("wall", s.wall, 1e-4, 0.1, "m");
+  }
 };
 
 struct SettleParams {

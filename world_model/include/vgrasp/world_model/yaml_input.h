@@ -29,8 +29,10 @@ Error yaml_error(const std::string& file, const YAML::Node& n, const std::string
 
 class YamlFieldReader {
  public:
-  // `map` must be a YAML map (or absent: nothing to read); throws on duplicate keys.
-  YamlFieldReader(const YAML::Node& map, std::string file, std::string prefix);
+  // `map` must be a YAML map (or absent: nothing to read); throws on duplicate keys. Keys in
+  // `elsewhere` are read by the caller (a list, an enum) and not reported as unknown.
+  YamlFieldReader(const YAML::Node& map, std::string file, std::string prefix,
+                  std::set<std::string> elsewhere = {});
   void number(const char* name, double& x, double lo, double hi, const char* = "");
   void integer(const char* name, int& x, int lo, int hi, const char* = "");
   void flag(const char* name, bool& x, const char* = "");
@@ -57,8 +59,9 @@ class YamlFieldReader {
 
 // Reads the fields of `p` from `map` (a node of a file), e.g. read_fields(root["detector"], ...).
 template <class P>
-void read_fields(const YAML::Node& map, const std::string& file, const std::string& prefix, P& p) {
-  YamlFieldReader r(map, file, prefix);
+void read_fields(const YAML::Node& map, const std::string& file, const std::string& prefix, P& p,
+                 std::set<std::string> elsewhere = {}) {
+  YamlFieldReader r(map, file, prefix, std::move(elsewhere));
   P::fields(p, r);
   r.finish();
 }
