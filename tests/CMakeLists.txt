@@ -83,3 +83,9 @@ endif()
 add_test(NAME LinkRooms.CoreAndHardwareDoNotLinkTheSimulator
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DHARDWARE=${_hw}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/link_rooms.cmake)
+
+# The command line's option tables (tools/cli/options.cc), against core alone.
+add_executable(test_cli_options tools/test_cli_options.cc ${VGRASP_SOURCE_DIR}/tools/cli/options.cc)
+target_link_libraries(test_cli_options PRIVATE GTest::gtest_main vgrasp_core)
+target_compile_definitions(test_cli_options PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
+gtest_discover_tests(test_cli_options DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -23,14 +23,20 @@ Options::Options(const std::string& command, const std::vector<Option>& table, i
     if (!o)
       throw Error(command_ + ": unknown option '" + k + "' (vgrasp " + command_ +
                   " --help lists them)");
-    for (const auto& [name, v] : given_)
-      if (name == k) throw Error(k + ": given twice");
-    if (!o->value) {
-      given_.emplace_back(k, "");
-      continue;
+    // Given again, the later value wins (as in most tools): scripts pass defaults first and
+    // let their callers' arguments override them (tools/run.sh).
+    std::string value;
+    if (o->value) {
+      if (i + 1 >= argc) throw Error(k + ": missing value (" + o->value + ")");
+      value = argv[++i];
     }
-    if (i + 1 >= argc) throw Error(k + ": missing value (" + o->value + ")");
-    given_.emplace_back(k, argv[++i]);
+    bool replaced = false;
+    for (auto& [name, v] : given_)
+      if (name == k) {
+        v = value;
+        replaced = true;
+      }
+    if (!replaced) given_.emplace_back(k, value);
   }
 }
 

@@ -1,6 +1,7 @@
 // The command line's option tables: each command lists its options once (name, value, help);
 // that table parses argv strictly (unknown options, missing values, bad numbers and ranges are
-// one error naming the option) and prints the command's usage. A value not given is std::nullopt,
+// one error naming the option; an option given again takes the later value) and prints the
+// command's usage. A value not given is std::nullopt,
 // never a marker default.
 #pragma once
 
