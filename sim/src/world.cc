@@ -133,107 +133,149 @@ void World::set_object_pose(const PlacedObject& o, const Eigen::Isometry3d& T) {
   mj_forward(model(), data());
 }
 
-void World::settle() {
-  auto& I = *impl_;
-  const mjModel* m = model();
-  mjData* d = data();
-  const auto& st = config().settle;
-  const double dt = m->opt.timestep;
-  const int rest_steps = std::max(1, static_cast<int>(st.rest_time / dt));
-  const int check_every = std::max(1, static_cast<int>(0.05 / dt));
-  // The budget grows with every re-drop: each stray gets a fresh max_time to come to rest.
-  double budget = st.max_time;
-  // While settling, the objects' free joints get a little damping: MuJoCo's single-point
-  // cylinder contacts let a lying cylinder rock for ever, which a hand-placed real object does
-  // not. It is removed once everything rests, so grasps see undamped objects.
+namespace {
+
+// While settling, the objects' free joints get a little damping: MuJoCo's single-point cylinder
+// contacts let a lying cylinder rock for ever, which a hand-placed real object does not. It is
+// removed once everything rests (this object's scope), so grasps see undamped objects.
+class SettleDamping {
+ public:
+  SettleDamping(mjModel* m, const std::vector<PlacedObject>& objects, const SettleParams& st)
+      : m_(m) {
+    for (const auto& o : objects)
+      for (int k = 0; k < 6; ++k) {
+        saved_.push_back({o.qvel_adr + k, m->dof_damping[o.qvel_adr + k]});
+        m->dof_damping[o.qvel_adr + k] = k < 3 ? st.linear_damping : st.angular_damping;
+      }
+  }
+  ~SettleDamping() {
+    for (const auto& x : saved_) m_->dof_damping[x.adr] = x.v;
+  }
+  SettleDamping(const SettleDamping&) = delete;
+  SettleDamping& operator=(const SettleDamping&) = delete;
+
+ private:
   struct Saved {
     int adr;
     mjtNum v;
   };
-  std::vector<Saved> saved;
-  for (const auto& o : objects())
-    for (int k = 0; k < 6; ++k) {
-      saved.push_back({o.qvel_adr + k, m->dof_damping[o.qvel_adr + k]});
-      mutable_model()->dof_damping[o.qvel_adr + k] = k < 3 ? st.linear_damping : st.angular_damping;
-    }
-  struct Restore {
-    mjModel* m;
-    std::vector<Saved>& s;
-    ~Restore() {
-      for (const auto& x : s) m->dof_damping[x.adr] = x.v;
-    }
-  } restore{mutable_model(), saved};
-  std::vector<int> redrops(objects().size(), 0);
+  mjModel* m_;
+  std::vector<Saved> saved_;
+};
+
+}  // namespace
+
+// The settling loop's state and its three rules: re-drop what still moves when the time budget
+// is spent, re-drop what left the field at once, and stop when everything rests.
+struct World::Settling {
+  World& w;
+  World::Impl& I;
+  const SettleParams& st;
+  const double dt;
+  const int rest_steps, check_every;
+  // The budget grows with every re-drop: each stray gets a fresh max_time to come to rest.
+  double budget;
   int calm = 0;
-  std::vector<Eigen::Vector3d> window_pos(objects().size(), Eigen::Vector3d::Constant(1e9));
-  std::vector<Eigen::Quaterniond> window_rot(objects().size(), Eigen::Quaterniond::Identity());
-  std::vector<uint8_t> moved(objects().size(), 1);
-  ++I.report.attempts;
-  for (long step = 0;; ++step) {
-    if (step * dt > budget) {
-      // Whatever still moves after max_time is picked up and dropped again, as an operator would.
-      int slot = 0;
-      for (size_t i = 0; i < objects().size(); ++i) {
-        if (!moved[i]) continue;
-        if (++redrops[i] > st.max_redrops) {
-          const mjtNum* v = d->qvel + objects()[i].qvel_adr;
-          char b[160];
-          std::snprintf(
-              b, sizeof b, "object '%s' still moving (%.3f m/s) after %d re-drops (seed %llu)",
-              objects()[i].name.c_str(), std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]),
-              st.max_redrops, static_cast<unsigned long long>(seed()));
-          throw Error(config().file + ": settle: " + b);
-        }
-        I.drop(objects()[i], slot++);
-        ++I.report.redrops;
+  std::vector<int> redrops;
+  std::vector<Eigen::Vector3d> window_pos;
+  std::vector<Eigen::Quaterniond> window_rot;
+  std::vector<uint8_t> moved;
+
+  Settling(World& world, World::Impl& impl)
+      : w(world),
+        I(impl),
+        st(world.config().settle),
+        dt(world.model()->opt.timestep),
+        rest_steps(std::max(1, static_cast<int>(st.rest_time / dt))),
+        check_every(std::max(1, static_cast<int>(0.05 / dt))),
+        budget(st.max_time),
+        redrops(world.objects().size(), 0),
+        window_pos(world.objects().size(), Eigen::Vector3d::Constant(1e9)),
+        window_rot(world.objects().size(), Eigen::Quaterniond::Identity()),
+        moved(world.objects().size(), 1) {}
+
+  // Whatever still moves after max_time is picked up and dropped again, as an operator would.
+  void redrop_moving(long step) {
+    const auto& obj = w.objects();
+    int slot = 0;
+    for (size_t i = 0; i < obj.size(); ++i) {
+      if (!moved[i]) continue;
+      if (++redrops[i] > st.max_redrops) {
+        const mjtNum* v = w.data()->qvel + obj[i].qvel_adr;
+        char b[160];
+        std::snprintf(b, sizeof b,
+                      "object '%s' still moving (%.3f m/s) after %d re-drops (seed %llu)",
+                      obj[i].name.c_str(), std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]),
+                      st.max_redrops, static_cast<unsigned long long>(w.seed()));
+        throw Error(w.config().file + ": settle: " + b);
       }
-      mj_forward(m, d);
+      I.drop(obj[i], slot++);
+      ++I.report.redrops;
+    }
+    mj_forward(w.model(), w.data());
+    budget = step * dt + st.max_time;
+  }
+
+  // An object that left the field (rolled off the blocks, off the table) is dropped again at
+  // once rather than waited for.
+  void redrop_strays(long step) {
+    const auto& obj = w.objects();
+    int slot = 0;
+    for (size_t i = 0; i < obj.size(); ++i) {
+      if (I.in_field(obj[i])) continue;
+      if (++redrops[i] > st.max_redrops)
+        throw Error(w.config().file + ": settle: object '" + obj[i].name + "' left the field " +
+                    std::to_string(st.max_redrops) + " times (seed " + std::to_string(w.seed()) +
+                    ")");
+      I.drop(obj[i], slot++);
+      ++I.report.redrops;
       budget = step * dt + st.max_time;
-    }
-    mj_step(m, d);
-    I.report.sim_time += dt;
-    if (step % check_every == 0) {
-      // An object that left the field (rolled off the blocks, off the table) is dropped again
-      // at once rather than waited for.
-      int slot = 0;
-      for (size_t i = 0; i < objects().size(); ++i) {
-        if (I.in_field(objects()[i])) continue;
-        if (++redrops[i] > st.max_redrops)
-          throw Error(config().file + ": settle: object '" + objects()[i].name +
-                      "' left the field " + std::to_string(st.max_redrops) + " times (seed " +
-                      std::to_string(seed()) + ")");
-        I.drop(objects()[i], slot++);
-        ++I.report.redrops;
-        budget = step * dt + st.max_time;
-        calm = 0;
-      }
-      if (slot) mj_forward(m, d);
-    }
-    // At rest = no object moved more than rest_motion or turned more than rest_angle over the
-    // last rest_time window. A position window, not an instantaneous speed:
-    // MuJoCo 2.2.2's single-point cylinder contacts rock in place for ever at ~1 cm/s while the
-    // object goes nowhere, which a camera cannot tell from rest.
-    if (++calm >= rest_steps) {
-      bool all = true;
-      for (size_t i = 0; i < objects().size(); ++i) {
-        const auto& o = objects()[i];
-        const mjtNum* p = d->qpos + o.qpos_adr;
-        const Eigen::Vector3d pos(p[0], p[1], p[2]);
-        const Eigen::Quaterniond q(p[3], p[4], p[5], p[6]);
-        moved[i] = !((pos - window_pos[i]).norm() < st.rest_motion &&
-                     q.angularDistance(window_rot[i]) < st.rest_angle);
-        all = all && I.in_field(o) && !moved[i];
-      }
-      if (all && step > rest_steps) break;
-      for (size_t i = 0; i < objects().size(); ++i) {
-        const mjtNum* p = d->qpos + objects()[i].qpos_adr;
-        window_pos[i] = Eigen::Vector3d(p[0], p[1], p[2]);
-        window_rot[i] = Eigen::Quaterniond(p[3], p[4], p[5], p[6]);
-      }
       calm = 0;
     }
+    if (slot) mj_forward(w.model(), w.data());
   }
-  mj_forward(m, d);
+
+  // At rest = no object moved more than rest_motion or turned more than rest_angle over the last
+  // rest_time window. A position window, not an instantaneous speed: MuJoCo 2.2.2's single-point
+  // cylinder contacts rock in place for ever at ~1 cm/s while the object goes nowhere, which a
+  // camera cannot tell from rest.
+  bool at_rest(long step) {
+    if (++calm < rest_steps) return false;
+    const auto& obj = w.objects();
+    const mjData* d = w.data();
+    bool all = true;
+    for (size_t i = 0; i < obj.size(); ++i) {
+      const mjtNum* p = d->qpos + obj[i].qpos_adr;
+      const Eigen::Vector3d pos(p[0], p[1], p[2]);
+      const Eigen::Quaterniond q(p[3], p[4], p[5], p[6]);
+      moved[i] = !((pos - window_pos[i]).norm() < st.rest_motion &&
+                   q.angularDistance(window_rot[i]) < st.rest_angle);
+      all = all && I.in_field(obj[i]) && !moved[i];
+    }
+    if (all && step > rest_steps) return true;
+    for (size_t i = 0; i < obj.size(); ++i) {
+      const mjtNum* p = d->qpos + obj[i].qpos_adr;
+      window_pos[i] = Eigen::Vector3d(p[0], p[1], p[2]);
+      window_rot[i] = Eigen::Quaterniond(p[3], p[4], p[5], p[6]);
+    }
+    calm = 0;
+    return false;
+  }
+};
+
+void World::settle() {
+  auto& I = *impl_;
+  const SettleDamping damping(mutable_model(), objects(), config().settle);
+  Settling s(*this, I);
+  ++I.report.attempts;
+  for (long step = 0;; ++step) {
+    if (step * s.dt > s.budget) s.redrop_moving(step);
+    mj_step(model(), data());
+    I.report.sim_time += s.dt;
+    if (step % s.check_every == 0) s.redrop_strays(step);
+    if (s.at_rest(step)) break;
+  }
+  mj_forward(model(), data());
 }
 
 double World::max_object_penetration() const {

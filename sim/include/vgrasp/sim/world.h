@@ -55,6 +55,7 @@ class World : public world_model::SceneModel {
 
  private:
   struct Impl;
+  struct Settling;
   std::unique_ptr<Impl> impl_;
 };
 
