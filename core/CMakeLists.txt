@@ -3,6 +3,7 @@ add_library(vgrasp_core
   src/frame.cc
   src/cloud.cc
   src/atomic_file.cc
+  src/file_hash.cc
   src/frame_io.cc
   src/point_types.cc
   src/vcloud.cc

@@ -1,7 +1,15 @@
 #include "vgrasp/bench/runner.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/classifier.h"
@@ -15,8 +23,109 @@ namespace vgrasp::bench {
 
 namespace {
 
+// The stage id as a file name: a background given as a path must not lead out of OUT/rounds.
+std::string file_id(const StageSpec& s) {
+  std::string id = s.id();
+  for (char& c : id)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-')) c = '_';
+  return id;
+}
+
 std::string round_file(const std::string& out, const StageSpec& s, int k) {
-  return (fs::path(out) / "rounds" / (s.id() + "_r" + std::to_string(k) + ".jsonl")).string();
+  return (fs::path(out) / "rounds" / (file_id(s) + "_r" + std::to_string(k) + ".jsonl")).string();
+}
+
+// An exclusive lock on the folder for the whole run (released when the process ends, however).
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& out) {
+    const std::string path = (fs::path(out) / ".lock").string();
+    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw Error(path + ": cannot create the experiment's lock file");
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      close(fd_);
+      throw Error(out + ": another experiment is writing to this folder (" + path +
+                  " is locked); wait for it or use another --out");
+    }
+  }
+  ~FolderLock() {
+    if (fd_ >= 0) close(fd_);
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// Writes OUT/manifest.json, or checks the folder's against this run's; keys only one side has
+// are differences too, except scene files of backgrounds the folder has not run yet.
+void check_manifest(const std::string& out, const Manifest& now) {
+  const std::string path = (fs::path(out) / "manifest.json").string();
+  std::map<std::string, std::string> mine(now.begin(), now.end());
+  if (fs::exists(path)) {
+    std::map<std::string, std::string> was;
+    try {
+      std::ifstream in(path);
+      was = nlohmann::json::parse(in).get<std::map<std::string, std::string>>();
+    } catch (const std::exception& e) {
+      throw input_error(path, "", std::string("not a manifest (") + e.what() + ")");
+    }
+    std::string diff;
+    int n = 0;
+    auto note = [&](const std::string& k, const std::string& a, const std::string& b) {
+      if (++n <= 8) diff += "\n  " + k + ": folder " + a + ", this run " + b;
+    };
+    for (const auto& [k, v] : was) {
+      const auto it = mine.find(k);
+      if (it == mine.end()) {
+        if (k.rfind("scene.", 0) != 0) note(k, "'" + v + "'", "(not set)");
+      } else if (it->second != v) {
+        note(k, "'" + v + "'", "'" + it->second + "'");
+      }
+    }
+    for (const auto& [k, v] : mine)
+      if (!was.count(k) && k.rfind("scene.", 0) != 0) note(k, "(not set)", "'" + v + "'");
+    if (n > 0)
+      throw input_error(path, "",
+                        "this folder was produced with other settings (" + std::to_string(n) +
+                            " differ):" + diff + "\nuse another --out folder");
+    for (const auto& [k, v] : was) mine.emplace(k, v);  // keep the scenes it ran
+  }
+  write_file_atomic(path, nlohmann::json(mine).dump(2) + "\n");
+}
+
+// Why a round file cannot be used ("" when it can): every line parses, it starts with the round
+// (or a fault that ended it), the timings section is there, and the records are its own.
+std::string round_file_problem(const std::string& f, const StageSpec& s, int k) {
+  std::ifstream in(f);
+  std::string line;
+  int ln = 0;
+  bool timings = false;
+  try {
+    while (std::getline(in, line)) {
+      ++ln;
+      if (line == "#timings") {
+        timings = true;
+        continue;
+      }
+      if (timings) {
+        timing_record_from_json(line, f, ln);
+        continue;
+      }
+      const TrialRecord r = trial_record_from_json(line, f, ln);
+      if (r.stage.id() != s.id() || r.round != k)
+        return "line " + std::to_string(ln) + " belongs to " + r.stage.id() + " round " +
+               std::to_string(r.round);
+      if (ln == 1 && r.event != TrialEvent::Round && r.event != TrialEvent::Fault)
+        return "it does not start with the round record";
+    }
+  } catch (const Error& e) {
+    return e.what();
+  }
+  if (ln == 0) return "it is empty";
+  if (!timings) return "it has no timings section (cut short)";
+  return "";
 }
 
 // Runs the listed tasks in this process, each round written atomically as soon as it is done.
@@ -77,12 +186,29 @@ DetectorSourceFactory classifier_detectors(const DetectorSetup& setup) {
   return [setup] { return std::make_unique<ClassifierDetectors>(setup); };
 }
 
+Manifest experiment_manifest(const ExperimentParams& p) {
+  return {{"experiment.first_seed", std::to_string(p.first_seed)},
+          {"experiment.trials", std::to_string(p.trials)},
+          {"experiment.protocol", protocol_name(p.protocol)},
+          {"experiment.max_planning_failures", std::to_string(p.max_planning_failures)},
+          {"experiment.skip_background", p.skip_background ? "true" : "false"},
+          {"experiment.clearance", p.clearance ? "true" : "false"},
+          {"experiment.scorer", p.scorer},
+          {"experiment.oracle_k", p.scorer == "oracle-physics" ? std::to_string(p.oracle_k) : "-"}};
+}
+
 int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,
                    const DetectorSourceFactory& ds, const RoundSourceFactory& factory,
-                   const std::string& out) {
+                   const std::string& out, const Manifest& manifest) {
   p.validate();
   if (stages.empty()) throw Error("experiment: no stages");
   fs::create_directories(fs::path(out) / "rounds");
+  const FolderLock lock(out);
+  {
+    Manifest m = experiment_manifest(p);
+    m.insert(m.end(), manifest.begin(), manifest.end());
+    check_manifest(out, m);
+  }
   // Resume: a round whose file exists is done (files are only ever renamed into place complete) —
   // unless it was scored otherwise, which would mix two experiments in one table.
   std::vector<std::pair<StageSpec, int>> todo;
@@ -90,6 +216,13 @@ int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams&
     for (int k = 0; k < p.rounds; ++k) {
       const std::string f = round_file(out, s, k);
       if (!fs::exists(f)) {
+        todo.emplace_back(s, k);
+        continue;
+      }
+      if (const std::string why = round_file_problem(f, s, k); !why.empty()) {
+        std::fprintf(stderr, "experiment: %s cannot be used (%s); running that round again\n",
+                     f.c_str(), why.c_str());
+        fs::remove(f);
         todo.emplace_back(s, k);
         continue;
       }

@@ -1,6 +1,10 @@
 #include "vgrasp/core/atomic_file.h"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 
 #include "vgrasp/core/error.h"
@@ -14,11 +18,23 @@ void commit_tmp(const std::string& tmp_path, const std::string& path) {
   }
 }
 
+std::string unique_tmp_path(const std::string& path) {
+  std::string tmpl = path + ".tmp.XXXXXX";
+  const int fd = mkstemp(tmpl.data());
+  if (fd < 0)
+    throw Error(path + ": cannot create a temporary beside it (" + std::strerror(errno) + ")");
+  close(fd);
+  return tmpl;
+}
+
 void write_file_atomic(const std::string& path, std::string_view contents) {
-  const std::string tmp = path + ".tmp";
+  const std::string tmp = unique_tmp_path(path);
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw Error(path + ": cannot open for writing");
+    if (!f) {
+      std::remove(tmp.c_str());
+      throw Error(path + ": cannot open for writing");
+    }
     f.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     f.flush();
     if (!f) {

@@ -301,7 +301,7 @@ void OccupancyMap::write_bt(const std::string& path) const {
   impl_->for_each_known(
       [&](const Eigen::Vector3i& k, float L) { out.setNodeValue(impl_->key(k), L, true); });
   out.updateInnerOccupancy();
-  const std::string tmp = path + ".tmp";
+  const std::string tmp = unique_tmp_path(path);
   if (!out.writeBinaryConst(tmp)) {
     std::filesystem::remove(tmp);
     throw Error(path + ": cannot write OctoMap .bt file");

@@ -1,5 +1,7 @@
 #include "vgrasp/core/worker_processes.h"
 
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -36,6 +38,7 @@ bool run_worker_processes(int jobs, const std::string& what, const WorkerBody& w
   int fds[2];
   if (pipe(fds) != 0) throw Error(what + ": pipe() failed");
   std::fflush(nullptr);  // nothing buffered may be written twice, once by each process
+  const pid_t parent = getpid();
   std::vector<pid_t> pids;
   for (int j = 0; j < jobs; ++j) {
     const pid_t pid = fork();
@@ -46,6 +49,11 @@ bool run_worker_processes(int jobs, const std::string& what, const WorkerBody& w
       throw Error(what + ": fork() failed");
     }
     if (pid == 0) {
+      // A worker dies with its parent (kill -9 of the experiment leaves no orphan writing
+      // rounds that a rerun would also run); the check closes the race with a parent that died
+      // before the request took effect.
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (getppid() != parent) _exit(1);
       close(fds[0]);
       int rc = 0;
       try {

@@ -32,7 +32,7 @@ struct Examples {
 };
 
 void write_h5(const std::string& path, const Examples& e, const GraspImageParams& ip) {
-  const std::string tmp = path + ".tmp";
+  const std::string tmp = unique_tmp_path(path);
   const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (f < 0) throw Error(path + ": cannot create HDF5 file");
   bool ok = true;

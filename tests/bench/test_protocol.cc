@@ -4,9 +4,16 @@
 // resume; bad protocol names fail before anything runs.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
+#include <memory>
 #include <sstream>
 #include <tuple>
 
@@ -248,8 +255,8 @@ TEST(Protocol, TheLogIsTheSameForAnyJobCountAndAfterAResume) {
   EXPECT_EQ(run_experiment(stages, p, dets, rounds, two.string()), 1);
   EXPECT_EQ(log1, read(two / "trials.jsonl"));
   EXPECT_EQ(run_experiment(stages, p, dets, rounds, two.string()), 0);
-  // The same folder asked for under another scorer: refused, naming the round file and the field,
-  // rather than mixing two experiments in one table.
+  // The same folder asked for under another scorer: refused, naming the folder's manifest and
+  // the setting, rather than mixing two experiments in one table.
   {
     ExperimentParams q = p;
     q.scorer = "oracle-physics";
@@ -257,9 +264,11 @@ TEST(Protocol, TheLogIsTheSameForAnyJobCountAndAfterAResume) {
       run_experiment(stages, q, dets, rounds, two.string());
       ADD_FAILURE() << "a differently scored folder was reused";
     } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("steps-1cam-vcloud_r0.jsonl"), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("manifest.json"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("experiment.scorer: folder 'onnx', this run "
+                                           "'oracle-physics'"),
+                std::string::npos)
           << e.what();
-      EXPECT_NE(std::string(e.what()).find("scorer"), std::string::npos) << e.what();
     }
   }
   // The table recomputed from the log: by hand, per stage, 4 rounds of "SSFN", "PSNS", "FFFF",
@@ -415,4 +424,131 @@ TEST(TrialLog, EveryCommittedLogRoundTripsByteForByte) {
   }
   EXPECT_GE(files, 12);  // 6 experiment folders, trials and timings each
   EXPECT_GT(lines, 6000);
+}
+
+// Issue 15: experiment folders keyed by what produced them.
+namespace {
+
+struct Folder {
+  std::map<uint64_t, std::string> scripts = {{1000, "SSFN"}, {1001, "PSNS"}, {1002, "SNSN"}};
+  std::shared_ptr<std::shared_ptr<Shared>> shared = std::make_shared<std::shared_ptr<Shared>>();
+  RoundSourceFactory rounds;
+  DetectorSourceFactory dets;
+  ExperimentParams p;
+  explicit Folder(std::map<uint64_t, std::string> extra = {}) {
+    scripts.insert(extra.begin(), extra.end());
+    auto sc = scripts;
+    auto sh = shared;
+    rounds = [sc, sh] {
+      *sh = std::make_shared<Shared>();
+      (*sh)->by_seed = sc;
+      return std::unique_ptr<RoundSource>(new SharedRoundSource(*sh));
+    };
+    dets = [sh] { return std::unique_ptr<DetectorSource>(new SharedDetectorSource(*sh)); };
+    p.rounds = 3;
+    p.trials = 4;
+    p.progress = false;
+  }
+  int run(const fs::path& out, const std::vector<StageSpec>& stages,
+          const Manifest& extra = {}) const {
+    return run_experiment(stages, p, dets, rounds, out.string(), extra);
+  }
+};
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+const std::vector<StageSpec> kStages = {{"steps", 1, DetectorKind::VCloud}};
+
+}  // namespace
+
+TEST(ExperimentFolder, ARerunUnderOtherSettingsIsRefusedSayingWhatDiffers) {
+  Folder f;
+  const fs::path out = fresh_dir("vgrasp_folder_settings");
+  EXPECT_EQ(f.run(out, kStages, {{"detector.cost.visibility", "0.4"}}), 3);
+  const std::string log = read(out / "trials.jsonl");
+  // Another seed: on main before issue 15 the old rounds were reused and their table printed.
+  Folder g = f;
+  g.p.first_seed = 2000;
+  const std::string e = error_of([&] {
+    g.run(out, kStages, {{"detector.cost.visibility", "0.4"}});
+  });
+  EXPECT_NE(e.find("manifest.json"), std::string::npos) << e;
+  EXPECT_NE(e.find("experiment.first_seed: folder '1000', this run '2000'"), std::string::npos)
+      << e;
+  // Other weights (a key the caller adds), and a key this run does not set at all.
+  const std::string w = error_of([&] {
+    f.run(out, kStages, {{"detector.cost.visibility", "0.5"}});
+  });
+  EXPECT_NE(w.find("detector.cost.visibility: folder '0.4', this run '0.5'"), std::string::npos)
+      << w;
+  const std::string m = error_of([&] { f.run(out, kStages, {}); });
+  EXPECT_NE(m.find("detector.cost.visibility: folder '0.4', this run (not set)"), std::string::npos)
+      << m;
+  // Nothing was written by the refused runs; more rounds under the same settings extend it.
+  EXPECT_EQ(read(out / "trials.jsonl"), log);
+  Folder more({{1003, "SSSS"}});
+  more.p.rounds = 4;
+  EXPECT_EQ(more.run(out, kStages, {{"detector.cost.visibility", "0.4"}}), 1);
+}
+
+TEST(ExperimentFolder, ABadRoundFileIsRunAgainAndTheLogIsTheSame) {
+  Folder f;
+  const fs::path out = fresh_dir("vgrasp_folder_bad_round");
+  f.run(out, kStages);
+  const std::string log = read(out / "trials.jsonl");
+  const fs::path r1 = out / "rounds" / "steps-1cam-vcloud_r1.jsonl";
+  const fs::path r2 = out / "rounds" / "steps-1cam-vcloud_r2.jsonl";
+  ASSERT_TRUE(fs::exists(r1) && fs::exists(r2));
+  // Cut short (no timings section) and emptied: on main before issue 15 both were accepted and
+  // the merged log rewritten from them with rounds missing.
+  const std::string text = read(r1);
+  std::ofstream(r1) << text.substr(0, text.find('\n') + 1);
+  std::ofstream(r2) << "";
+  EXPECT_EQ(f.run(out, kStages), 2);
+  EXPECT_EQ(read(out / "trials.jsonl"), log);
+  // A round file of another round put in its place is also run again.
+  fs::copy_file(out / "rounds" / "steps-1cam-vcloud_r0.jsonl", r1,
+                fs::copy_options::overwrite_existing);
+  EXPECT_EQ(f.run(out, kStages), 1);
+  EXPECT_EQ(read(out / "trials.jsonl"), log);
+}
+
+TEST(ExperimentFolder, ASecondRunIntoTheFolderIsRefused) {
+  Folder f;
+  const fs::path out = fresh_dir("vgrasp_folder_lock");
+  fs::create_directories(out);
+  // Another process's run holds the folder's lock (flock is per open file: this open is another).
+  const int fd = open((out / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string e = error_of([&] { f.run(out, kStages); });
+  EXPECT_NE(e.find("another experiment is writing to this folder"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(out / "trials.jsonl"));
+  close(fd);
+  EXPECT_EQ(f.run(out, kStages), 3);
+}
+
+TEST(ExperimentFolder, RoundFilesStayUnderOutWhateverTheBackgroundsName) {
+  Folder f;
+  const fs::path out = fresh_dir("vgrasp_folder_paths");
+  const fs::path elsewhere = fs::temp_directory_path() / "vgrasp_folder_paths_elsewhere";
+  fs::remove_all(elsewhere);
+  // A background given as a scene path (issue 16 lets users do so): on main before issue 15 its
+  // round files were written at that path, outside OUT.
+  const std::vector<StageSpec> stages = {{elsewhere.string() + "/my_scene", 1, DetectorKind::Gpd}};
+  EXPECT_EQ(f.run(out, stages), 3);
+  EXPECT_FALSE(fs::exists(elsewhere));
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(out / "rounds")) {
+    ++files;
+    EXPECT_EQ(e.path().parent_path(), out / "rounds");
+  }
+  EXPECT_EQ(files, 3);
 }

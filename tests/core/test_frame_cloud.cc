@@ -102,7 +102,8 @@ TEST(FrameIo, DepthPngAndCameraJsonRoundTripInMillimetres) {
   EXPECT_NEAR(g.depth[0], 0.6f, 1e-6);
   EXPECT_TRUE(g.T_world_cam.isApprox(f.T_world_cam));
   EXPECT_EQ(g.K.width, 64);
-  EXPECT_FALSE(std::filesystem::exists(dir / "d.png.tmp"));
+  for (const auto& e : std::filesystem::directory_iterator(dir))  // no temporary left behind
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
 TEST(PcdIo, WrittenCloudReadsBack) {

@@ -3,7 +3,13 @@
 // sum to 1, a drop box out of reach, a bad model) fails before any trial runs.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -153,4 +159,73 @@ TEST(Experiment, BadInputFailsBeforeAnyTrialWithOneClearError) {
   cfg.box.center = Eigen::Vector3d(2.0, 0.0, 0.0);
   sim::World far(cfg, pool, 1, wo);
   EXPECT_FALSE(world_model::drop_pose_reachable(far, GripperGeometry{}, sim::ExecutionParams{}));
+}
+
+// kill -9 of a running experiment (issue 15): its workers die with it (no orphan goes on writing
+// rounds a rerun would also run), and the rerun completes the same log as an uninterrupted run.
+TEST(Experiment, KillNineLeavesNoOrphansAndTheResumedLogIsTheSame) {
+  const fs::path base = fs::temp_directory_path() / ("vgrasp_kill9_" + std::to_string(getpid()));
+  fs::remove_all(base);
+  const fs::path killed = base / "killed", whole = base / "whole";
+  const std::vector<std::string> args = {VGRASP_BINARY, "experiment", "--backgrounds", "tabletop",
+                                         "--detectors", "vcloud",     "--rounds",      "4",
+                                         "--trials",    "2",          "--candidates",  "400",
+                                         "--jobs",      "2",          "--out"};
+  auto command = [&](const fs::path& out) {
+    std::string c;
+    for (const auto& a : args) c += a + " ";
+    return c + out.string() + " > /dev/null 2>&1";
+  };
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::vector<std::string> a = args;
+    a.push_back(killed.string());
+    for (auto& s : a) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  // Kill it once the first round is written (the other worker is then mid-round).
+  auto rounds_written = [&] {
+    int n = 0;
+    if (fs::exists(killed / "rounds"))
+      for (const auto& e : fs::directory_iterator(killed / "rounds"))
+        n += e.path().extension() == ".jsonl";
+    return n;
+  };
+  for (int i = 0; i < 1200 && rounds_written() == 0; ++i) usleep(100000);
+  ASSERT_GT(rounds_written(), 0) << "no round was written in 120 s";
+  ASSERT_LT(rounds_written(), 4) << "the run finished before it could be killed";
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  // Orphans: any process still running with this folder on its command line.
+  auto orphans = [&] {
+    int n = 0;
+    for (const auto& e : fs::directory_iterator("/proc")) {
+      const std::string name = e.path().filename().string();
+      if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+      std::ifstream f(e.path() / "cmdline");
+      std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+      if (cmd.find(killed.string()) != std::string::npos) ++n;
+    }
+    return n;
+  };
+  int left = orphans();
+  for (int i = 0; i < 50 && left > 0; ++i) {
+    usleep(100000);
+    left = orphans();
+  }
+  EXPECT_EQ(left, 0) << "workers outlived the killed experiment";
+  const int written = rounds_written();
+  // Resume, and an uninterrupted run of the same command.
+  ASSERT_EQ(std::system(command(killed).c_str()), 0);
+  ASSERT_EQ(std::system(command(whole).c_str()), 0);
+  EXPECT_EQ(read(killed / "trials.jsonl"), read(whole / "trials.jsonl"));
+  EXPECT_FALSE(read(whole / "trials.jsonl").empty());
+  EXPECT_LT(written, 4);
+  fs::remove_all(base);
 }

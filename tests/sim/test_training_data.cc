@@ -44,7 +44,9 @@ TEST(TrainingData, ATinyRunWritesImagesAndBothLabelsToHdf5) {
   EXPECT_EQ(st.rounds, 2);
   ASSERT_EQ(st.examples, 12);
   ASSERT_TRUE(std::filesystem::exists(path));
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::filesystem::path(path).parent_path()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(f, 0);
   EXPECT_EQ(dims_of(f, "images"), (std::vector<hsize_t>{12, 15, 60, 60}));

@@ -9,6 +9,8 @@
 #include "vgrasp/bench/experiment.h"
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/file_hash.h"
+#include "vgrasp/core/param_fields.h"
 #include "vgrasp/sim/run_config.h"
 #include "vgrasp/sim/sim_round.h"
 #include "vgrasp/world_model/grasp_plan.h"
@@ -128,7 +130,16 @@ int run(const Options& o) {
     throw Error("--backend hardware: this build has no ROS1 support (run tools/setup.sh, rebuild)");
 #endif
   std::vector<bench::StageSpec> stages;
+  bench::Manifest manifest;
   for (const auto& b : lists.backgrounds) {
+    // The scene as it is now: its file, its rig and its pool (a changed one is another
+    // experiment; world_model/scene_config.h).
+    {
+      const world_model::SceneConfig sc = world_model::load_scene(sim::scene_file(kScenes, b));
+      manifest.emplace_back("scene." + b, file_hash(sc.file) + " robot " +
+                                              file_hash(sc.robot_file) + " pool " +
+                                              file_hash(sc.pool_file));
+    }
     world_model::SceneConfig cfg = world_model::load_scene(sim::scene_file(kScenes, b));
 #ifdef VGRASP_HAVE_ROS
     if (hw) cfg = world_model::load_scene(hw->scene);
@@ -173,7 +184,17 @@ int run(const Options& o) {
     source = [&hw, &op, h] { return std::make_unique<hardware::HardwareRoundSource>(*hw, *op, h); };
   }
 #endif
-  const int ran = bench::run_experiment(stages, p, bench::classifier_detectors(ds), source, out);
+  // Everything else that changes a round's records (bench::Manifest).
+  for (auto& kv : field_values(rc.detector, "detector")) manifest.push_back(kv);
+  for (auto& kv : field_values(rc.motion, "motion")) manifest.push_back(kv);
+  for (auto& kv : field_values(rc.execution, "execution")) manifest.push_back(kv);
+  manifest.emplace_back("model", file_hash(ds.model_path));
+  manifest.emplace_back("sim.noise", so.noise ? "true" : "false");
+  manifest.emplace_back("sim.completeness_height", format_number(so.completeness_height));
+  manifest.emplace_back("sim.diagnose", so.diagnose ? "true" : "false");
+  manifest.emplace_back("backend", backend);
+  const int ran =
+      bench::run_experiment(stages, p, bench::classifier_detectors(ds), source, out, manifest);
   write_tables(out);
   std::printf(
       "\n%d stage(s) x %d round(s), protocol %s, seeds %llu..%llu; %d round(s) run now, the "

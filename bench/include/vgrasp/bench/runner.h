@@ -29,10 +29,25 @@ struct DetectorSetup {
 };
 DetectorSourceFactory classifier_detectors(const DetectorSetup& setup);
 
+// What produced an experiment folder (issue 15): every setting that changes a round's records,
+// as key -> value. experiment_manifest() gives the bench's own (seeds, trials, protocol, scorer,
+// step IV extensions); the caller adds the detector's, the execution's, the model's hash and the
+// scene files' ("scene.<background>" keys may be added later: new stages). Rounds, jobs and the
+// stage list are not in it: more rounds or stages extend a folder.
+using Manifest = std::vector<std::pair<std::string, std::string>>;
+Manifest experiment_manifest(const ExperimentParams& p);
+
 // Runs every (stage, round) not already in OUT/rounds, then writes OUT/trials.jsonl and
 // OUT/timings.jsonl. Returns the number of rounds run now (0: everything was in the log).
+//  - OUT/manifest.json is written before the first round; a rerun whose manifest differs is
+//    refused with the keys that differ (use another --out);
+//  - OUT/.lock is held (flock) for the whole run: a second run into the folder is refused;
+//  - every round file found is validated (complete, parseable, its stage and round); a bad one is
+//    run again, with a line on stderr saying so;
+//  - round files are named from the stage with anything but [A-Za-z0-9._-] replaced, so every
+//    file stays under OUT/rounds whatever the background's name.
 int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,
                    const DetectorSourceFactory& detectors, const RoundSourceFactory& source,
-                   const std::string& out_dir);
+                   const std::string& out_dir, const Manifest& manifest = {});
 
 }  // namespace vgrasp::bench
