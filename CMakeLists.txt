@@ -14,8 +14,9 @@ option(VGRASP_HARDWARE "Build the ROS1 hardware backend where Debian's ROS packa
 option(VGRASP_SANITIZE "Build with address + undefined-behaviour sanitizers" OFF)
 
 if(VGRASP_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # UBSan halts on the first report (no recovery): a sanitizer run passes only when clean.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 

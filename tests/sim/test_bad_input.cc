@@ -159,3 +159,50 @@ TEST(BadInput, MisspeltSceneKeysNameTheFileLineAndDottedPath) {
   EXPECT_TRUE(mentions(error_of([&] { load_scene((d / "box_key.yaml").string()); }), "rig_box.yaml",
                        "box.centre"));
 }
+
+// Issue 15: keys the readers do not know were ignored (a misspelt `frction` kept the default);
+// now each is an error naming the file, line and path. NaN vertices were accepted by the pool and
+// failed in some rounds only; now the pool names the mesh.
+TEST(BadInput, UnknownPoolAndRigKeysAndNonFiniteMeshesAreNamed) {
+  const fs::path d = tmpdir();
+  std::ofstream(d / "typo_pool.yaml")
+      << "objects:\n  - name: cube\n    mass: 0.02\n    frction: 0.5\n"
+         "    parts: [{type: box, size: [0.02, 0.02, 0.02]}]\n";
+  EXPECT_TRUE(mentions(error_of([&] { load_pool((d / "typo_pool.yaml").string()); }),
+                       "typo_pool.yaml:4", "objects[0].frction: unknown key"));
+  std::ofstream(d / "typo_part.yaml")
+      << "objects:\n  - name: cube\n    mass: 0.02\n"
+         "    parts:\n      - {type: box, size: [0.02, 0.02, 0.02], rotation: [0, 0, 1]}\n";
+  EXPECT_TRUE(mentions(error_of([&] { load_pool((d / "typo_part.yaml").string()); }),
+                       "typo_part.yaml:5", "objects[0] (cube).parts[0].rotation"));
+  // A mesh with a NaN vertex (a tetrahedron otherwise).
+  std::ofstream(d / "nan.obj") << "v 0 0 0\nv 0.02 0 0\nv 0 0.02 0\nv 0 0 nan\n"
+                                  "f 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n";
+  std::ofstream(d / "nan_pool.yaml") << "objects:\n  - {name: tet, mass: 0.02, mesh: nan.obj}\n";
+  const std::string nan = error_of([&] { load_pool((d / "nan_pool.yaml").string()); });
+  EXPECT_NE(nan.find("nan.obj"), std::string::npos) << nan;
+  EXPECT_NE(nan.find("not finite"), std::string::npos) << nan;
+  // The rig's cameras and robot.
+  std::ifstream in(kScenes + "rig_fig13.yaml");
+  std::stringstream rig;
+  rig << in.rdbuf();
+  std::string text = rig.str();
+  const size_t at = text.find("fovy:");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 4, "fov_y");
+  std::string robot = "mjcf: ../models/";
+  for (size_t p = text.find(robot); p != std::string::npos; p = text.find(robot, p + 1))
+    text.replace(p, robot.size(), "mjcf: " + kScenes + "../models/");
+  std::ofstream(d / "rig_fov.yaml") << text;
+  std::ofstream(d / "fov.yaml") << "name: x\nrig: " << (d / "rig_fov.yaml").string()
+                                << "\npool: " << kScenes
+                                << "../models/objects/pool.yaml\nbackground: {type: steps}\n";
+  EXPECT_TRUE(mentions(error_of([&] { load_scene((d / "fov.yaml").string()); }), "rig_fov.yaml",
+                       "cameras[0].fov_y: unknown key"));
+  std::ofstream(d / "top.yaml") << "name: x\nrig: " << kScenes
+                                << "rig_fig13.yaml\npool: " << kScenes
+                                << "../models/objects/pool.yaml\nbackground: {type: steps}\n"
+                                   "objects_per_rond: 5\n";
+  EXPECT_TRUE(mentions(error_of([&] { load_scene((d / "top.yaml").string()); }), "top.yaml:5",
+                       "objects_per_rond: unknown key"));
+}

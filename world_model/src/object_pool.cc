@@ -96,6 +96,16 @@ MeshData load_mesh(const std::string& path, double scale) {
   }
   if (md.faces.empty() || md.vertices.size() < 12)
     throw input_error(path, "", "mesh has no triangles (need a closed surface of >= 4 vertices)");
+  for (size_t i = 0; i < md.vertices.size(); ++i)
+    if (!std::isfinite(md.vertices[i]))
+      throw input_error(
+          path, "",
+          "vertex " + std::to_string(i / 3) + " is not finite (NaN or infinite coordinates)");
+  for (int v : md.faces)
+    if (v < 0 || v >= static_cast<int>(md.vertices.size() / 3))
+      throw input_error(
+          path, "",
+          "a face refers to vertex " + std::to_string(v) + ", which the mesh does not have");
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = -lo;
   for (size_t i = 0; i < md.vertices.size(); i += 3) {
     Eigen::Vector3f p(md.vertices[i], md.vertices[i + 1], md.vertices[i + 2]);
@@ -165,6 +175,7 @@ ObjectPool load_pool(const std::string& path) {
   ObjectPool pool;
   pool.file = path;
   YAML::Node root = load_yaml_map(path, "object pool");
+  check_keys(root, path, "", {"objects"});
   const YAML::Node objs = root["objects"];
   if (!objs || !objs.IsSequence() || objs.size() == 0)
     throw input_error(path, "objects", "expected a non-empty list of objects");
@@ -175,6 +186,8 @@ ObjectPool load_pool(const std::string& path) {
     const std::string field = "objects[" + std::to_string(i) + "]";
     if (!o.IsMap())
       throw input_error(path, field, "expected a map with name, mass, parts/mesh/mjcf");
+    check_keys(o, path, field,
+               {"name", "mass", "friction", "rgba", "parts", "mesh", "scale", "mjcf"});
     ObjectSpec s;
     s.source = path + ": " + field;
     s.name = yu::get_string(o, "name", path, field);
@@ -204,6 +217,11 @@ ObjectPool load_pool(const std::string& path) {
         const std::string pf = f + ".parts[" + std::to_string(k) + "]";
         const YAML::Node p = parts[k];
         const std::string type = yu::get_string(p, "type", path, pf);
+        if (type == "ring")
+          check_keys(p, path, pf,
+                     {"type", "pos", "euler", "radius", "thickness", "height", "segments", "tilt"});
+        else
+          check_keys(p, path, pf, {"type", "pos", "euler", "size"});
         Eigen::Isometry3d T = yu::get_pose(p, path, pf);
         if (type == "ring") {
           expand_ring(p, path, pf, T, s.parts);

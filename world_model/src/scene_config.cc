@@ -32,9 +32,11 @@ std::string resolve(const fs::path& dir, const std::string& p) {
 
 void load_rig(const std::string& path, SceneConfig& cfg) {
   YAML::Node r = load_yaml_map(path, "rig");
+  check_keys(r, path, "", {"robot", "cameras", "box", "sensor", "field_mjcf"});
   const fs::path dir = fs::path(path).parent_path();
   if (!r["robot"]) throw input_error(path, "robot", "missing (expected mjcf, base pose, park)");
   const YAML::Node rob = r["robot"];
+  check_keys(rob, path, "robot", {"mjcf", "hand_mjcf", "pos", "euler", "park"});
   cfg.robot_file = resolve(dir, yu::get_string(rob, "mjcf", path, "robot"));
   if (!fs::exists(cfg.robot_file))
     throw input_error(path, "robot.mjcf", "file not found: " + cfg.robot_file);
@@ -54,6 +56,7 @@ void load_rig(const std::string& path, SceneConfig& cfg) {
   for (size_t i = 0; i < cams.size(); ++i) {
     const std::string f = "cameras[" + std::to_string(i) + "]";
     const YAML::Node c = cams[i];
+    check_keys(c, path, f, {"name", "azimuth", "distance", "z", "target", "fovy", "resolution"});
     CameraSpec cs;
     cs.name = yu::get_string(c, "name", path, f);
     // Fig. 13: each camera on a circle about O_f, at an azimuth from X_f, at a height.
@@ -83,6 +86,10 @@ SceneConfig load_scene(const std::string& path) {
   SceneConfig cfg;
   cfg.file = path;
   YAML::Node n = load_yaml_map(path, "scene");
+  check_keys(
+      n, path, "",
+      {"name", "rig", "pool", "objects_per_round", "timestep", "field", "background", "settle"});
+  if (n["field"]) check_keys(n["field"], path, "field", {"size"});
   const fs::path dir = fs::path(path).parent_path();
   cfg.name = yu::get_string(n, "name", path, "");
   cfg.pool_file = resolve(dir, yu::get_string(n, "pool", path, ""));

@@ -118,6 +118,25 @@ void YamlFieldReader::text(const char* name, std::string& x, const char*) {
   x = n.as<std::string>();
 }
 
+void check_keys(const YAML::Node& map, const std::string& file, const std::string& prefix,
+                std::initializer_list<const char*> known) {
+  if (!map || !map.IsMap()) return;
+  std::set<std::string> seen;
+  for (const auto& kv : map) {
+    const std::string k = kv.first.as<std::string>();
+    if (!seen.insert(k).second)
+      throw yaml_error(file, kv.first, field_path(prefix, k.c_str()),
+                       "given twice (yaml would keep the first silently)");
+    bool ok = false;
+    for (const char* n : known) ok = ok || k == n;
+    if (ok) continue;
+    std::string list;
+    for (const char* n : known) list += (list.empty() ? "" : ", ") + std::string(n);
+    throw yaml_error(file, kv.first, field_path(prefix, k.c_str()),
+                     "unknown key (expected one of " + list + ")");
+  }
+}
+
 void YamlFieldReader::finish() const {
   if (!map_) return;
   for (const auto& kv : map_) {

@@ -57,6 +57,11 @@ class YamlFieldReader {
   std::set<std::string> taken_;
 };
 
+// For maps read with the typed getters: a key not in `known`, or one given twice, is an error
+// naming the file, the line and the dotted path (issue 15: such keys used to be ignored).
+void check_keys(const YAML::Node& map, const std::string& file, const std::string& prefix,
+                std::initializer_list<const char*> known);
+
 // Reads the fields of `p` from `map` (a node of a file), e.g. read_fields(root["detector"], ...).
 template <class P>
 void read_fields(const YAML::Node& map, const std::string& file, const std::string& prefix, P& p,
