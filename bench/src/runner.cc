@@ -42,7 +42,11 @@ class FolderLock {
     const std::string path = (fs::path(out) / ".lock").string();
     fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) throw Error(path + ": cannot create the experiment's lock file");
-    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    // A killed run's workers may take a moment to release it (they die with their parent): wait
+    // up to 2 s before refusing.
+    bool locked = false;
+    for (int i = 0; i < 40 && !(locked = flock(fd_, LOCK_EX | LOCK_NB) == 0); ++i) usleep(50000);
+    if (!locked) {
       close(fd_);
       throw Error(out + ": another experiment is writing to this folder (" + path +
                   " is locked); wait for it or use another --out");

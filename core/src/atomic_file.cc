@@ -1,5 +1,6 @@
 #include "vgrasp/core/atomic_file.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -23,6 +24,9 @@ std::string unique_tmp_path(const std::string& path) {
   const int fd = mkstemp(tmpl.data());
   if (fd < 0)
     throw Error(path + ": cannot create a temporary beside it (" + std::strerror(errno) + ")");
+  // mkstemp makes the file private (0600); results are for the group to read, as files
+  // written the ordinary way are.
+  fchmod(fd, 0644);
   close(fd);
   return tmpl;
 }

@@ -365,14 +365,38 @@ TEST(Protocol, LabelExecutionAgreementAndNoGraspReasonsCountedFromTheLog) {
 TEST(Protocol, AMalformedTrialLogNamesTheFileAndLine) {
   const fs::path dir = fresh_dir("vgrasp_protocol_bad");
   fs::create_directories(dir);
-  std::ofstream(dir / "trials.jsonl") << "{\"event\":\"round\"}\nnot json\n";
-  try {
-    summarise((dir / "trials.jsonl").string(), "");
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("trials.jsonl"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("line 1"), std::string::npos) << e.what();
-  }
+  // Nine good records, then garbage on line 10 and a record missing a field on line 11: the error
+  // must name line 10 exactly (not line 1, not a later line).
+  TrialRecord head;
+  head.stage = {"steps", 1, DetectorKind::VCloud};
+  head.objects_placed = 10;
+  head.completeness = 0.5;
+  auto error_at = [&](const std::string& bad) {
+    {
+      std::ofstream f(dir / "trials.jsonl");
+      for (int i = 0; i < 9; ++i) {
+        head.round = i;
+        f << to_json_line(head) << "\n";
+      }
+      f << bad << "\n";
+    }
+    try {
+      summarise((dir / "trials.jsonl").string(), "");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string garbage = error_at("not json");
+  EXPECT_EQ(garbage.rfind((dir / "trials.jsonl").string() + ": line 10: ", 0), 0u) << garbage;
+  const std::string missing = error_at(R"({"event":"round","stage":{"background":"steps",)"
+                                       R"("cameras":1,"detector":"vcloud"},"round":9})");
+  EXPECT_EQ(missing.rfind((dir / "trials.jsonl").string() + ": line 10: ", 0), 0u) << missing;
+  EXPECT_NE(missing.find("seed"), std::string::npos) << missing;  // the missing field is named
+  const std::string stage = error_at(R"({"event":"round","stage":{"background":"steps",)"
+                                     R"("cameras":1,"detector":"vcloud2"},"round":9})");
+  EXPECT_NE(stage.find("stage: line 10: "), std::string::npos) << stage;
+  EXPECT_NE(stage.find("vcloud2"), std::string::npos) << stage;
 }
 
 // 95 % Wilson intervals against values computed by hand from the formula

@@ -99,6 +99,7 @@ TEST(Candidates, SameSeedSameCandidatesWhateverTheThreads) {
   Rng a(9), b(9);
   const auto c1 = generate_candidates(s.cloud, *s.map, s.views, s.g, p1, a);
   const auto c2 = generate_candidates(s.cloud, *s.map, s.views, s.g, p2, b);
+  ASSERT_GT(c1.size(), 20u);  // an empty generator would pass the comparison below
   ASSERT_EQ(c1.size(), c2.size());
   for (size_t i = 0; i < c1.size(); ++i)
     EXPECT_TRUE(c1[i].T_world_hand.isApprox(c2[i].T_world_hand, 0.0));
@@ -135,7 +136,10 @@ TEST(VisibilityFilter, AFingerInTheOccludedRegionIsRemoved) {
   FilterReport rep;
   const auto kept = filter_by_visibility({side, top}, *s.map, g, VisibilityParams{}, &rep);
   EXPECT_EQ(rep.input, 2);
-  for (const auto& c : kept) EXPECT_FALSE(c.T_world_hand.isApprox(side.T_world_hand));
+  // The top grasp is kept and the side grasp removed (a filter that removed both would pass a
+  // loop over what it kept).
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_TRUE(kept[0].T_world_hand.isApprox(top.T_world_hand));
   EXPECT_EQ(rep.removed_palm_not_visible + rep.removed_palm_too_close + rep.removed_finger +
                 rep.removed_visibility + rep.output,
             2);

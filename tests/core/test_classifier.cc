@@ -2,6 +2,8 @@
 // a fixed batch needs a trained model and arrives with the training script.)
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 
@@ -37,7 +39,8 @@ TEST(Classifier, ACorruptModelIsOneClearErrorAtLoadTime) {
 
 TEST(Classifier, LogitsMapToAScoreInMinusOneToOne) {
   EXPECT_FLOAT_EQ(logits_to_score(0.f, 0.f), 0.f);
-  // softmax difference p1 - p0 = tanh((l1 - l0) / 2), by hand for l1 - l0 = 2: (e^2 - 1) / (e^2 + 1).
+  // softmax difference p1 - p0 = tanh((l1 - l0) / 2), by hand for l1 - l0 = 2: (e^2 - 1) / (e^2 +
+  // 1).
   EXPECT_NEAR(logits_to_score(1.f, 3.f), (std::exp(2.0) - 1) / (std::exp(2.0) + 1), 1e-6);
   EXPECT_LT(logits_to_score(3.f, 1.f), 0.f);
   EXPECT_LE(logits_to_score(-100.f, 100.f), 1.f);
@@ -56,5 +59,13 @@ TEST(Classifier, TheShippedModelLoadsForTheDescriptorAndScoresInRange) {
   ASSERT_EQ(s.size(), 3u);
   for (float v : s) EXPECT_TRUE(v >= -1.f && v <= 1.f);
   EXPECT_EQ(s[0], s[2]);  // same input, same score
+  // The range alone cannot fail (the score is a tanh). The network must see its input — a blank
+  // and a ramp image score differently — and score each image alone as in a batch (a layout or
+  // batching mistake breaks one of these; the values themselves are checked against PyTorch in
+  // tests/sim/test_classifier_end_to_end.cc).
+  EXPECT_GT(std::abs(s[0] - s[1]), 1e-4f);
+  const auto alone = c.score({ramp});
+  ASSERT_EQ(alone.size(), 1u);
+  EXPECT_NEAR(alone[0], s[1], 1e-5f);
   EXPECT_THROW(GraspClassifier(path, 3, 60), Error);
 }

@@ -1,6 +1,7 @@
 // Patterns (Figs. 6–7), the v-cloud and its OctoMap fusion (step III), and completeness (eq. 3),
 // against geometry known by construction.
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
 #include <array>
 #include <cmath>
@@ -213,7 +214,26 @@ TEST_F(BoxScene, MapExportsToOctoMapBinaryAndRejectsBadInput) {
   m.insert_frame(cam(0), pats, kDefaultDepthThreshold);
   const std::string path = (std::filesystem::temp_directory_path() / "vgrasp_test_map.bt").string();
   m.write_bt(path);
-  EXPECT_GT(std::filesystem::file_size(path), 1000u);
+  // Read back with OctoMap itself: the mapped cloud is occupied there and the mapped v-cloud
+  // free, voxel for voxel (a file of the right size with wrong contents would fail here).
+  octomap::OcTree bt(0.1);
+  ASSERT_TRUE(bt.readBinary(path)) << path;
+  EXPECT_NEAR(bt.getResolution(), MapParams{}.resolution, 1e-9);
+  const Cloud occ = m.mapped_cloud(), fre = m.mapped_vcloud();
+  ASSERT_GT(occ.size(), 100u);
+  ASSERT_GT(fre.size(), 100u);
+  int checked = 0;
+  for (size_t i = 0; i < occ.size(); i += 7, ++checked) {
+    const auto* n = bt.search(occ.points[i].x(), occ.points[i].y(), occ.points[i].z());
+    ASSERT_NE(n, nullptr) << "occupied voxel missing at " << occ.points[i].transpose();
+    EXPECT_TRUE(bt.isNodeOccupied(n)) << occ.points[i].transpose();
+  }
+  for (size_t i = 0; i < fre.size(); i += 97, ++checked) {
+    const auto* n = bt.search(fre.points[i].x(), fre.points[i].y(), fre.points[i].z());
+    ASSERT_NE(n, nullptr) << "free voxel missing at " << fre.points[i].transpose();
+    EXPECT_FALSE(bt.isNodeOccupied(n)) << fre.points[i].transpose();
+  }
+  EXPECT_GT(checked, 50);
   // An empty crop, a frame with no valid pixel, an unbounded workspace: one clear error each.
   OccupancyMap far(MapParams{}, Workspace{{5, 5, 5}, {6, 6, 6}});
   EXPECT_THROW(far.insert_frame(cam(0), pats, kDefaultDepthThreshold), Error);

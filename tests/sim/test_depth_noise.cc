@@ -20,7 +20,7 @@ Frame flat(double z) {
 }
 }  // namespace
 
-TEST(DepthNoise, SigmaAtSixtyCentimetresMatchesTheFormulaWithinTwentyPercent) {
+TEST(DepthNoise, SigmaAtSixtyCentimetresMatchesTheFormulaWithinThreePercent) {
   NoiseParams p;
   p.hole_probability = 0.0;  // measure the axial noise alone
   Frame f = flat(0.6);
@@ -38,7 +38,10 @@ TEST(DepthNoise, SigmaAtSixtyCentimetresMatchesTheFormulaWithinTwentyPercent) {
   // By hand: 0.6^2 * 0.08 / (433.0 px * 0.05 m) = 1.33 mm.
   const double expected = 0.36 * 0.08 / (0.5 * 480 / std::tan(29.0 * M_PI / 180.0) * 0.05);
   EXPECT_NEAR(expected, 0.00133, 0.00002);
-  EXPECT_NEAR(sd, expected, 0.2 * expected);
+  // The 1 mm quantum adds q^2 / 12 to the variance (Sheppard): 1.361 mm. With 400k samples the
+  // sd's own sampling error is ~0.1 %; 3 % leaves room for the edge and range rules only.
+  const double quantised = std::sqrt(expected * expected + 0.001 * 0.001 / 12.0);
+  EXPECT_NEAR(sd, quantised, 0.03 * quantised);
   EXPECT_NEAR(mean, 0.6, 0.0002);
   // Every value sits on the 1 mm grid of the 16UC1 stream.
   for (size_t i = 0; i < 1000; ++i)

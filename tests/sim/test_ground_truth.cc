@@ -59,6 +59,12 @@ TEST(GroundTruth, UnionsDropTheSurfaceInsideOtherParts) {
   cross.parts.push_back(bar);
   SurfaceSamples s;
   sample_surface(cross, Eigen::Isometry3d::Identity(), 1, 0.002, s);
+  // The union's surface is there (a sampler returning nothing would pass the loop below): the
+  // bars' ends and their outer faces.
+  ASSERT_GT(s.points.size(), 100u);
+  int ends = 0;
+  for (const auto& p : s.points) ends += std::fabs(p.x()) > 0.04 || std::fabs(p.y()) > 0.04;
+  EXPECT_GT(ends, 10);
   for (const auto& p : s.points)
     EXPECT_FALSE(std::fabs(p.x()) < 0.0105 && std::fabs(p.y()) < 0.0105 &&
                  std::fabs(p.z()) < 0.0115)

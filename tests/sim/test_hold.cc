@@ -25,7 +25,7 @@ TEST(Hold, PoolObjectsStayInTheFingersAlongTheTransportPath) {
   const ObjectPool pool = load_pool(cfg.pool_file);
   const GripperGeometry g;
   int tried = 0, arrived = 0, skipped = 0;
-  std::vector<double> slips;
+  std::vector<double> slips, arrived_slips;
   std::printf("%-16s %-24s %9s %8s\n", "object", "outcome", "slip mm", "width mm");
   for (size_t k = 0; k < pool.objects.size(); ++k) {
     const ObjectSpec& spec = pool.objects[k];
@@ -88,17 +88,26 @@ TEST(Hold, PoolObjectsStayInTheFingersAlongTheTransportPath) {
     const bool ok = r.outcome == bench::Outcome::Success;
     arrived += ok;
     if (r.held) slips.push_back(r.slip);
+    if (ok) arrived_slips.push_back(r.slip);
     std::printf("%-16s %-24s %9.1f %8.0f\n", spec.name.c_str(), outcome_name(r.outcome),
                 r.held ? 1000 * r.slip : -1.0, 1000 * width);
   }
   std::sort(slips.begin(), slips.end());
+  std::sort(arrived_slips.begin(), arrived_slips.end());
   const double median = slips.empty() ? 0 : slips[slips.size() / 2];
   const double worst = slips.empty() ? 0 : slips.back();
   std::printf(
       "hold test: %d of %d grasped objects reached the box; slip median %.1f mm, worst "
       "%.1f mm; %d skipped (no top grasp or not a primitive object)\n",
       arrived, tried, 1000 * median, 1000 * worst, skipped);
-  ASSERT_GE(tried, 25);
-  EXPECT_GE(arrived, tried * 8 / 10) << "more than a fifth of simple top grasps were lost";
-  EXPECT_LT(median, 0.005) << "held objects creep in the fingers";
+  const double worst_arrived = arrived_slips.empty() ? 1e9 : arrived_slips.back();
+  std::printf("hold test: worst slip of an object that arrived %.1f mm\n", 1000 * worst_arrived);
+  // Measured with the pre-shaped hand (issue 13), 2026-12-18: 28 of 31 arrive, slip median
+  // 3.3 mm, the worst slip of an object that arrived 71.5 mm (one that turned in the fingers);
+  // the bounds sit one object, ~1 mm and ~8 mm from that (the run is deterministic; the margin
+  // is for another CPU's floating point).
+  ASSERT_EQ(tried, 31);
+  EXPECT_GE(arrived, 27) << "simple top grasps were lost";
+  EXPECT_LT(median, 0.0045) << "held objects creep in the fingers";
+  EXPECT_LT(worst_arrived, 0.08) << "an object that arrived slid far in the fingers";
 }
