@@ -23,20 +23,29 @@ Error yaml_error(const std::string& file, const YAML::Node& n, const std::string
   return input_error(line >= 0 ? file + ":" + std::to_string(line + 1) : file, path, what);
 }
 
+namespace {
+
+// yaml-cpp keeps both entries of a repeated key and answers lookups with the first: a repeated
+// key would be silently ignored.
+void reject_repeated_keys(const YAML::Node& map, const std::string& file,
+                          const std::string& prefix) {
+  std::set<std::string> seen;
+  for (const auto& kv : map) {
+    const std::string k = kv.first.as<std::string>();
+    if (!seen.insert(k).second)
+      throw yaml_error(file, kv.first, field_path(prefix, k.c_str()),
+                       "given twice (yaml would keep the first silently)");
+  }
+}
+
+}  // namespace
+
 YamlFieldReader::YamlFieldReader(const YAML::Node& map, std::string file, std::string prefix,
                                  std::set<std::string> elsewhere)
     : map_(map), file_(std::move(file)), prefix_(std::move(prefix)), taken_(std::move(elsewhere)) {
   if (!map_) return;
   if (!map_.IsMap()) throw yaml_error(file_, map_, prefix_, "expected a map of parameters");
-  // yaml-cpp keeps both entries of a repeated key and answers lookups with the first: a repeated
-  // key would be silently ignored.
-  std::set<std::string> seen;
-  for (const auto& kv : map_) {
-    const std::string k = kv.first.as<std::string>();
-    if (!seen.insert(k).second)
-      throw yaml_error(file_, kv.first, field_path(prefix_, k.c_str()),
-                       "given twice (yaml would keep the first silently)");
-  }
+  reject_repeated_keys(map_, file_, prefix_);
 }
 
 YAML::Node YamlFieldReader::take(const char* name) {
@@ -121,12 +130,9 @@ void YamlFieldReader::text(const char* name, std::string& x, const char*) {
 void check_keys(const YAML::Node& map, const std::string& file, const std::string& prefix,
                 std::initializer_list<const char*> known) {
   if (!map || !map.IsMap()) return;
-  std::set<std::string> seen;
+  reject_repeated_keys(map, file, prefix);
   for (const auto& kv : map) {
     const std::string k = kv.first.as<std::string>();
-    if (!seen.insert(k).second)
-      throw yaml_error(file, kv.first, field_path(prefix, k.c_str()),
-                       "given twice (yaml would keep the first silently)");
     bool ok = false;
     for (const char* n : known) ok = ok || k == n;
     if (ok) continue;
