@@ -70,7 +70,8 @@ TEST(RunConfig, TheExampleFileSetsNAndTheWeightsAndNothingElseChanges) {
 }
 
 TEST(RunConfig, AbsentSectionsKeepTheirDefaults) {
-  const sim::RunConfig c = sim::load_run_config(write("motion_only.yaml", "motion: {pregrasp: 0.05}\n"));
+  const sim::RunConfig c =
+      sim::load_run_config(write("motion_only.yaml", "motion: {pregrasp: 0.05}\n"));
   EXPECT_DOUBLE_EQ(c.motion.pregrasp, 0.05);
   EXPECT_DOUBLE_EQ(c.detector.motion.pregrasp, 0.05);
   EXPECT_DOUBLE_EQ(c.execution.motion.pregrasp, 0.05);
@@ -113,4 +114,12 @@ TEST(RunConfig, WrongTypesRangesAndCrossFieldRulesNameTheField) {
   EXPECT_TRUE(names(error_of(sum), {sum, "sum to 1"}));
   EXPECT_TRUE(
       names(error_of("/nonexistent/config.yaml"), {"/nonexistent/config.yaml", "not found"}));
+}
+
+TEST(RunConfig, AnOversizedFileIsRefusedBeforeItIsParsed) {
+  // 5 MiB of valid YAML (a long list): refused by size, not read into gigabytes of nodes.
+  std::string text = "detector:\n  candidates: {num_candidates: 1000}\npadding:\n";
+  while (text.size() < (5u << 20)) text += "  - 0123456789012345678901234567890123456789\n";
+  const std::string f = write("huge.yaml", text);
+  EXPECT_TRUE(names(error_of(f), {f, "5 MiB", "at most 4 MiB"}));
 }

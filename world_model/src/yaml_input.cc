@@ -1,12 +1,24 @@
 #include "vgrasp/world_model/yaml_input.h"
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 
 namespace vgrasp::world_model {
 
+// Scene, rig, pool, configuration and hardware files are a few kB; yaml-cpp builds a node tree of
+// ~80 bytes per byte read (a 50 MB file took 4 GB), so anything this large is a mistake.
+constexpr std::uintmax_t kMaxYamlBytes = 4u << 20;
+
 YAML::Node load_yaml_map(const std::string& path, const std::string& what) {
   if (!std::filesystem::exists(path)) throw input_error(path, "", what + " file not found");
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw input_error(path, "", "cannot read the " + what + " file (" + ec.message() + ")");
+  if (size > kMaxYamlBytes)
+    throw input_error(path, "",
+                      "a " + what + " file of " + std::to_string(size >> 20) +
+                          " MiB; expected at most 4 MiB (is this the right file?)");
   YAML::Node n;
   try {
     n = YAML::LoadFile(path);
