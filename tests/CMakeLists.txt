@@ -53,7 +53,7 @@ vgrasp_test(test_experiment sim/test_experiment.cc)
 target_link_libraries(test_experiment PRIVATE nlohmann_json::nlohmann_json)
 # The kill -9 test runs the command line itself, alone (its timing is the point).
 add_executable(test_kill9 sim/test_kill9.cc)
-target_link_libraries(test_kill9 PRIVATE GTest::gtest_main)
+target_link_libraries(test_kill9 PRIVATE GTest::gtest_main vgrasp_core)
 target_compile_definitions(test_kill9 PRIVATE VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
 add_dependencies(test_kill9 vgrasp)
 gtest_discover_tests(test_kill9 DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "../test_support.h"
 #include "vgrasp/bench/experiment.h"
 #include "vgrasp/bench/intervals.h"
 #include "vgrasp/core/error.h"
@@ -131,12 +132,7 @@ class SharedDetectorSource final : public DetectorSource {
   ScriptedDetector d_;
 };
 
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using test::read_text;
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / name;
@@ -246,14 +242,14 @@ TEST(Protocol, TheLogIsTheSameForAnyJobCountAndAfterAResume) {
   EXPECT_EQ(run_experiment(stages, p, dets, rounds, one.string()), 8);
   p.jobs = 2;
   EXPECT_EQ(run_experiment(stages, p, dets, rounds, two.string()), 8);
-  const std::string log1 = read(one / "trials.jsonl");
+  const std::string log1 = read_text(one / "trials.jsonl");
   ASSERT_FALSE(log1.empty());
-  EXPECT_EQ(log1, read(two / "trials.jsonl"));
+  EXPECT_EQ(log1, read_text(two / "trials.jsonl"));
   // Kill simulated: one round's file lost; the rerun runs just that round and rewrites the same
   // log.
   fs::remove(two / "rounds" / "steps-1cam-gpd_r2.jsonl");
   EXPECT_EQ(run_experiment(stages, p, dets, rounds, two.string()), 1);
-  EXPECT_EQ(log1, read(two / "trials.jsonl"));
+  EXPECT_EQ(log1, read_text(two / "trials.jsonl"));
   EXPECT_EQ(run_experiment(stages, p, dets, rounds, two.string()), 0);
   // The same folder asked for under another scorer: refused, naming the folder's manifest and
   // the setting, rather than mixing two experiments in one table.
@@ -479,14 +475,7 @@ struct Folder {
   }
 };
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using test::error_of;
 
 const std::vector<StageSpec> kStages = {{"steps", 1, DetectorKind::VCloud}};
 
@@ -496,7 +485,7 @@ TEST(ExperimentFolder, ARerunUnderOtherSettingsIsRefusedSayingWhatDiffers) {
   Folder f;
   const fs::path out = fresh_dir("vgrasp_folder_settings");
   EXPECT_EQ(f.run(out, kStages, {{"detector.cost.visibility", "0.4"}}), 3);
-  const std::string log = read(out / "trials.jsonl");
+  const std::string log = read_text(out / "trials.jsonl");
   // Another seed: on main before issue 15 the old rounds were reused and their table printed.
   Folder g = f;
   g.p.first_seed = 2000;
@@ -516,7 +505,7 @@ TEST(ExperimentFolder, ARerunUnderOtherSettingsIsRefusedSayingWhatDiffers) {
   EXPECT_NE(m.find("detector.cost.visibility: folder '0.4', this run (not set)"), std::string::npos)
       << m;
   // Nothing was written by the refused runs; more rounds under the same settings extend it.
-  EXPECT_EQ(read(out / "trials.jsonl"), log);
+  EXPECT_EQ(read_text(out / "trials.jsonl"), log);
   Folder more({{1003, "SSSS"}});
   more.p.rounds = 4;
   EXPECT_EQ(more.run(out, kStages, {{"detector.cost.visibility", "0.4"}}), 1);
@@ -526,22 +515,22 @@ TEST(ExperimentFolder, ABadRoundFileIsRunAgainAndTheLogIsTheSame) {
   Folder f;
   const fs::path out = fresh_dir("vgrasp_folder_bad_round");
   f.run(out, kStages);
-  const std::string log = read(out / "trials.jsonl");
+  const std::string log = read_text(out / "trials.jsonl");
   const fs::path r1 = out / "rounds" / "steps-1cam-vcloud_r1.jsonl";
   const fs::path r2 = out / "rounds" / "steps-1cam-vcloud_r2.jsonl";
   ASSERT_TRUE(fs::exists(r1) && fs::exists(r2));
   // Cut short (no timings section) and emptied: on main before issue 15 both were accepted and
   // the merged log rewritten from them with rounds missing.
-  const std::string text = read(r1);
+  const std::string text = read_text(r1);
   std::ofstream(r1) << text.substr(0, text.find('\n') + 1);
   std::ofstream(r2) << "";
   EXPECT_EQ(f.run(out, kStages), 2);
-  EXPECT_EQ(read(out / "trials.jsonl"), log);
+  EXPECT_EQ(read_text(out / "trials.jsonl"), log);
   // A round file of another round put in its place is also run again.
   fs::copy_file(out / "rounds" / "steps-1cam-vcloud_r0.jsonl", r1,
                 fs::copy_options::overwrite_existing);
   EXPECT_EQ(f.run(out, kStages), 1);
-  EXPECT_EQ(read(out / "trials.jsonl"), log);
+  EXPECT_EQ(read_text(out / "trials.jsonl"), log);
 }
 
 TEST(ExperimentFolder, ASecondRunIntoTheFolderIsRefused) {

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "vgrasp/core/error.h"
@@ -39,6 +40,22 @@ std::string error_of(F&& f) {
     return ::testing::AssertionFailure()
            << "'" << msg << "' does not name '" << a << "' and '" << b << "'";
   return ::testing::AssertionSuccess();
+}
+
+// The shipped rig with one edit, written to `name` in `d` with absolute model paths (so the copy
+// loads from another folder); returns its path.
+std::string rig_copy(const fs::path& d, const std::string& name,
+                     const std::function<void(std::string&)>& edit) {
+  std::ifstream in(kScenes + "rig_fig13.yaml");
+  std::stringstream rig;
+  rig << in.rdbuf();
+  std::string text = rig.str();
+  edit(text);
+  const std::string robot = "mjcf: ../models/";
+  for (size_t p = text.find(robot); p != std::string::npos; p = text.find(robot, p + 1))
+    text.replace(p, robot.size(), "mjcf: " + kScenes + "../models/");
+  std::ofstream(d / name) << text;
+  return (d / name).string();
 }
 }  // namespace
 
@@ -142,17 +159,11 @@ TEST(BadInput, MisspeltSceneKeysNameTheFileLineAndDottedPath) {
   const std::string range = scene("settle_range.yaml", "settle:\n  max_redrops: -1\n");
   EXPECT_TRUE(mentions(error_of([&] { load_scene(range); }), "settle.max_redrops", "0..1000"));
   // The rig's box: a misspelt key inside it.
-  std::ifstream in(kScenes + "rig_fig13.yaml");
-  std::stringstream rig;
-  rig << in.rdbuf();
-  std::string text = rig.str();
-  const size_t at = text.find("box:");
-  ASSERT_NE(at, std::string::npos);
-  text.insert(text.find('\n', at) + 1, "  centre: [0.3, -0.3, 0]\n");
-  std::string robot = "mjcf: ../models/";
-  for (size_t p = text.find(robot); p != std::string::npos; p = text.find(robot, p + 1))
-    text.replace(p, robot.size(), "mjcf: " + kScenes + "../models/");
-  std::ofstream(d / "rig_box.yaml") << text;
+  rig_copy(d, "rig_box.yaml", [](std::string& text) {
+    const size_t at = text.find("box:");
+    ASSERT_NE(at, std::string::npos);
+    text.insert(text.find('\n', at) + 1, "  centre: [0.3, -0.3, 0]\n");
+  });
   std::ofstream(d / "box_key.yaml")
       << "name: x\nrig: " << (d / "rig_box.yaml").string() << "\npool: " << kScenes
       << "../models/objects/pool.yaml\nbackground: {type: steps}\n";
@@ -182,18 +193,12 @@ TEST(BadInput, UnknownPoolAndRigKeysAndNonFiniteMeshesAreNamed) {
   const std::string nan = error_of([&] { load_pool((d / "nan_pool.yaml").string()); });
   EXPECT_NE(nan.find("nan.obj"), std::string::npos) << nan;
   EXPECT_NE(nan.find("not finite"), std::string::npos) << nan;
-  // The rig's cameras and robot.
-  std::ifstream in(kScenes + "rig_fig13.yaml");
-  std::stringstream rig;
-  rig << in.rdbuf();
-  std::string text = rig.str();
-  const size_t at = text.find("fovy:");
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, 4, "fov_y");
-  std::string robot = "mjcf: ../models/";
-  for (size_t p = text.find(robot); p != std::string::npos; p = text.find(robot, p + 1))
-    text.replace(p, robot.size(), "mjcf: " + kScenes + "../models/");
-  std::ofstream(d / "rig_fov.yaml") << text;
+  // The rig's cameras.
+  rig_copy(d, "rig_fov.yaml", [](std::string& text) {
+    const size_t at = text.find("fovy:");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 4, "fov_y");
+  });
   std::ofstream(d / "fov.yaml") << "name: x\nrig: " << (d / "rig_fov.yaml").string()
                                 << "\npool: " << kScenes
                                 << "../models/objects/pool.yaml\nbackground: {type: steps}\n";

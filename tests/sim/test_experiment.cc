@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../test_support.h"
 #include "vgrasp/bench/experiment.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/sim/grasp_execution.h"
@@ -26,12 +27,7 @@ namespace fs = std::filesystem;
 
 namespace {
 const std::string kRoot = VGRASP_SOURCE_DIR;
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using test::read_text;
 }  // namespace
 
 TEST(Experiment, SameSeedsAndConfigGiveTheSameTrialLogByteForByte) {
@@ -55,7 +51,7 @@ TEST(Experiment, SameSeedsAndConfigGiveTheSameTrialLogByteForByte) {
                   stages, p, bench::classifier_detectors(ds),
                   [so] { return std::make_unique<sim::SimRoundSource>(so); }, out.string()),
               1);
-    logs[run] = read(out / "trials.jsonl");
+    logs[run] = read_text(out / "trials.jsonl");
     const auto sum =
         bench::summarise((out / "trials.jsonl").string(), (out / "timings.jsonl").string());
     ASSERT_EQ(sum.size(), 1u);

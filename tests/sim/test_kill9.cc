@@ -15,16 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "../test_support.h"
+
 namespace fs = std::filesystem;
 
-namespace {
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-}  // namespace
+using vgrasp::test::read_text;
 
 // Its workers die with it (no orphan goes on writing
 // rounds a rerun would also run), and the rerun completes the same log as an uninterrupted run.
@@ -97,10 +92,10 @@ TEST(Experiment, KillNineLeavesNoOrphansAndTheResumedLogIsTheSame) {
   }
   const int written = rounds_written();
   // Resume, and an uninterrupted run of the same command.
-  ASSERT_EQ(std::system(command(killed).c_str()), 0) << read(killed.string() + ".log");
-  ASSERT_EQ(std::system(command(whole).c_str()), 0) << read(whole.string() + ".log");
-  EXPECT_EQ(read(killed / "trials.jsonl"), read(whole / "trials.jsonl"));
-  EXPECT_FALSE(read(whole / "trials.jsonl").empty());
+  ASSERT_EQ(std::system(command(killed).c_str()), 0) << read_text(killed.string() + ".log");
+  ASSERT_EQ(std::system(command(whole).c_str()), 0) << read_text(whole.string() + ".log");
+  EXPECT_EQ(read_text(killed / "trials.jsonl"), read_text(whole / "trials.jsonl"));
+  EXPECT_FALSE(read_text(whole / "trials.jsonl").empty());
   EXPECT_LT(written, 4);
   fs::remove_all(base);
 }

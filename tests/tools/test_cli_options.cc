@@ -7,10 +7,12 @@
 #include <vector>
 
 #include "../../tools/cli/options.h"
+#include "../test_support.h"
 #include "vgrasp/core/error.h"
 
 using namespace vgrasp;
 using namespace vgrasp::cli;
+using vgrasp::test::error_of;
 
 namespace {
 
@@ -27,15 +29,6 @@ Options parse(std::vector<std::string> args) {
   argv.clear();
   for (auto& a : keep) argv.push_back(a.data());
   return Options("experiment", kTable, static_cast<int>(argv.size()), argv.data(), 2);
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 }  // namespace
