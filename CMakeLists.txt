@@ -12,7 +12,17 @@ endif()
 option(VGRASP_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VGRASP_HARDWARE "Build the ROS1 hardware backend where Debian's ROS packages are installed" ON)
 option(VGRASP_SANITIZE "Build with address + undefined-behaviour sanitizers" OFF)
+option(VGRASP_FUZZ "Build the libFuzzer targets of the input readers (clang; implies VGRASP_SANITIZE)" OFF)
 
+if(VGRASP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VGRASP_FUZZ needs clang (libFuzzer); use the sanitize preset, which sets it")
+  endif()
+  set(VGRASP_SANITIZE ON)
+  # Coverage feedback for the fuzzer in every library a reader calls; the fuzz targets add
+  # -fsanitize=fuzzer (libFuzzer's main) at link time.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(VGRASP_SANITIZE)
   # UBSan halts on the first report (no recovery): a sanitizer run passes only when clean.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)

@@ -96,3 +96,7 @@ add_executable(test_cli_options tools/test_cli_options.cc ${VGRASP_SOURCE_DIR}/t
 target_link_libraries(test_cli_options PRIVATE GTest::gtest_main vgrasp_core)
 target_compile_definitions(test_cli_options PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
 gtest_discover_tests(test_cli_options DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+if(VGRASP_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -29,7 +29,13 @@ void SafetyLimits::validate(const std::string& file) const {
     throw input_error(file, "safety.workspace_min", "must be below workspace_max in x, y and z");
 }
 
+static HardwareConfig config_from_yaml(const std::string& path);
+
 HardwareConfig load_hardware_config(const std::string& path) {
+  return world_model::reading_yaml(path, [&] { return config_from_yaml(path); });
+}
+
+static HardwareConfig config_from_yaml(const std::string& path) {
   const YAML::Node y = world_model::load_yaml_map(path, "hardware configuration");
   HardwareConfig c;
   c.file = path;

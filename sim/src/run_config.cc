@@ -24,7 +24,9 @@ void RunConfig::validate() const {
 RunConfig load_run_config(const std::string& path) {
   RunConfig c;
   c.file = path;
-  world_model::read_fields(world_model::load_yaml_map(path, "configuration"), path, "", c);
+  world_model::reading_yaml(path, [&] {
+    world_model::read_fields(world_model::load_yaml_map(path, "configuration"), path, "", c);
+  });
   c.sync_motion();
   c.validate();
   return c;

@@ -1,13 +1,16 @@
 // Results are written whole or not at all, by any number of writers at once (core/atomic_file.h):
-// each writer has its own temporary, so none fails and the file is always one writer's content.
+// each writer has its own temporary, so none fails and the file is always one writer's content;
+// a folder of results appears with all its files or not at all (StagedFolder).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/error.h"
@@ -46,4 +49,99 @@ TEST(AtomicFile, ConcurrentWritersNeverFailAndLeaveOneWholeContent) {
     EXPECT_EQ(e.path().filename(), "trials.jsonl") << "left behind: " << e.path();
   }
   EXPECT_EQ(files, 1);
+}
+
+namespace {
+
+std::string text_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> names_in(const fs::path& dir) {
+  std::vector<std::string> n;
+  for (const auto& e : fs::directory_iterator(dir)) n.push_back(e.path().filename().string());
+  std::sort(n.begin(), n.end());
+  return n;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+}  // namespace
+
+// A folder of results (render, perceive) that fails part-way leaves nothing: before issue 15 the
+// files written before the failure stayed in --out beside an older run's others.
+TEST(StagedFolder, AFailurePartWayLeavesNoFolderAndNoStaging) {
+  const fs::path dir = fresh_dir("vgrasp_test_staged_fail");
+  const fs::path out = dir / "render";
+  try {
+    vgrasp::StagedFolder s(out.string());
+    vgrasp::write_file_atomic((fs::path(s.path()) / "camera1_depth.png").string(), "first");
+    throw std::runtime_error("the second camera failed");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_TRUE(names_in(dir).empty()) << "left behind: " << names_in(dir).front();
+}
+
+TEST(StagedFolder, ANewFolderAppearsWholeWithEveryFile) {
+  const fs::path dir = fresh_dir("vgrasp_test_staged_new");
+  const fs::path out = dir / "a" / "render";
+  {
+    vgrasp::StagedFolder s(out.string());
+    EXPECT_FALSE(fs::exists(out)) << "visible before commit";
+    vgrasp::write_file_atomic((fs::path(s.path()) / "x.txt").string(), "x");
+    fs::create_directories(fs::path(s.path()) / "sub");
+    vgrasp::write_file_atomic((fs::path(s.path()) / "sub" / "y.txt").string(), "y");
+    EXPECT_FALSE(fs::exists(out)) << "visible before commit";
+    s.commit();
+  }
+  EXPECT_EQ(names_in(out), (std::vector<std::string>{"sub", "x.txt"}));
+  EXPECT_EQ(text_of(out / "x.txt"), "x");
+  EXPECT_EQ(text_of(out / "sub" / "y.txt"), "y");
+  EXPECT_EQ(names_in(dir / "a"), (std::vector<std::string>{"render"}));
+  EXPECT_EQ(fs::status(out).permissions() & fs::perms::others_read, fs::perms::others_read);
+}
+
+// Into an existing folder (`--out .`, a folder of other results): the new files replace their
+// namesakes, every other file stays.
+TEST(StagedFolder, AnExistingFolderKeepsItsOtherFiles) {
+  const fs::path dir = fresh_dir("vgrasp_test_staged_existing");
+  const fs::path out = dir / "results";
+  fs::create_directories(out / "sub");
+  vgrasp::write_file_atomic((out / "notes.md").string(), "mine");
+  vgrasp::write_file_atomic((out / "x.txt").string(), "old");
+  vgrasp::write_file_atomic((out / "sub" / "keep.txt").string(), "keep");
+  {
+    vgrasp::StagedFolder s(out.string() + "/");
+    vgrasp::write_file_atomic((fs::path(s.path()) / "x.txt").string(), "new");
+    fs::create_directories(fs::path(s.path()) / "sub");
+    vgrasp::write_file_atomic((fs::path(s.path()) / "sub" / "y.txt").string(), "y");
+    EXPECT_EQ(text_of(out / "x.txt"), "old") << "replaced before commit";
+    s.commit();
+  }
+  EXPECT_EQ(text_of(out / "notes.md"), "mine");
+  EXPECT_EQ(text_of(out / "x.txt"), "new");
+  EXPECT_EQ(names_in(out / "sub"), (std::vector<std::string>{"keep.txt", "y.txt"}));
+  EXPECT_EQ(names_in(dir), (std::vector<std::string>{"results"}));
+}
+
+TEST(StagedFolder, AFileWhereTheFolderShouldBeIsAnError) {
+  const fs::path dir = fresh_dir("vgrasp_test_staged_file");
+  vgrasp::write_file_atomic((dir / "out").string(), "a file");
+  try {
+    vgrasp::StagedFolder s((dir / "out").string());
+    FAIL() << "no error";
+  } catch (const vgrasp::Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              (dir / "out").string() + ": exists and is not a folder (expected an output folder)");
+  }
+  EXPECT_EQ(names_in(dir), (std::vector<std::string>{"out"}));
 }

@@ -171,6 +171,32 @@ TEST(BadInput, MisspeltSceneKeysNameTheFileLineAndDottedPath) {
                        "box.centre"));
 }
 
+// Found by fuzzing (tests/fuzz/fuzz_scene_yaml.cc): a scalar or a list where a map belongs threw
+// yaml-cpp's "operator[] call on a scalar" out of the reader, naming no file (the CLI printed
+// only that). Now each is one error naming the file and the field.
+TEST(BadInput, AScalarWhereAMapBelongsNamesTheFileAndField) {
+  const fs::path d = tmpdir();
+  auto scene = [&](const std::string& name, const std::string& extra) {
+    std::ofstream(d / name) << "name: x\nrig: " << kScenes << "rig_fig13.yaml\npool: " << kScenes
+                            << "../models/objects/pool.yaml\n"
+                            << extra;
+    return (d / name).string();
+  };
+  const std::string field = scene("field_scalar.yaml", "background: {type: steps}\nfield: 0.3\n");
+  EXPECT_EQ(error_of([&] { load_scene(field); }),
+            field + ": field: expected a map (key: value entries)");
+  const std::string bg = scene("bg_list.yaml", "background: [steps]\n");
+  const std::string e = error_of([&] { load_scene(bg); });
+  EXPECT_EQ(e.rfind(bg, 0), 0u) << e;
+  EXPECT_NE(e.find("background"), std::string::npos) << e;
+  std::ofstream(d / "pool_scalar.yaml")
+      << "objects:\n  - name: cube\n    mass: 0.02\n    parts: [3]\n";
+  const std::string p = (d / "pool_scalar.yaml").string();
+  const std::string pe = error_of([&] { load_pool(p); });
+  EXPECT_EQ(pe.rfind(p, 0), 0u) << pe;
+  EXPECT_NE(pe.find("parts[0]"), std::string::npos) << pe;
+}
+
 // Issue 15: keys the readers do not know were ignored (a misspelt `frction` kept the default);
 // now each is an error naming the file, line and path. NaN vertices were accepted by the pool and
 // failed in some rounds only; now the pool names the mesh.

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "command.h"
+#include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/completeness.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/pcd_io.h"
@@ -124,8 +125,9 @@ int run_perceive(const Options& o) {
   Rng rng(seed, 7);
   const PerceptionResult res = perceive(obs.frames, pp, rng);
   print_report(cfg, seed, reference, P, pp, res.report);
-  fs::create_directories(out);
-  write_pictures(out, res, pp.gripper);
+  StagedFolder staged(out);  // written whole or not at all
+  write_pictures(staged.path(), res, pp.gripper);
+  staged.commit();
   std::printf(
       "wrote %s/{map.bt, mapped_cloud.pcd, mapped_vcloud.pcd, fig4_vcloud.png, "
       "fig9_keypoints*.png, fig10_grasp_images*.png}\n",

@@ -4,9 +4,9 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 #include "command.h"
+#include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/cloud.h"
 #include "vgrasp/core/frame_io.h"
 #include "vgrasp/core/pcd_io.h"
@@ -46,7 +46,7 @@ int run(const Options& o) {
   opt.object_names = o.list("--objects").value_or(std::vector<std::string>{});
   opt.settle = false;
   sim::World world(cfg, pool, seed, opt);
-  if (const auto dump = o.text("--dump-mjcf")) std::ofstream(*dump) << world.mjcf();
+  if (const auto dump = o.text("--dump-mjcf")) write_file_atomic(*dump, world.mjcf());
   world.settle();
   const double t_world = ms_since(t0);
 
@@ -63,7 +63,9 @@ int run(const Options& o) {
   const bench::Observation obs = backend.observe();
   const double t_obs = ms_since(t0);
 
-  fs::create_directories(out);
+  // Written whole or not at all (a failure part-way leaves `out` as it was).
+  StagedFolder staged(out);
+  const std::string dir = staged.path();
   std::printf("vgrasp render — scene '%s' (%s), seed %llu, %zu camera(s), noise %s\n",
               cfg.name.c_str(), cfg.file.c_str(), static_cast<unsigned long long>(seed),
               cfg.cameras.size(), noise && cfg.noise.enabled ? "D435 model" : "off");
@@ -81,9 +83,9 @@ int run(const Options& o) {
   }
   std::printf("cameras (EGL context %.0f ms, observation of all cameras %.1f ms):\n", t_ctx, t_obs);
   for (const auto& f : obs.frames) {
-    write_camera_files(out, f);
+    write_camera_files(dir, f);
     const Cloud c = frames_to_cloud({f});
-    write_pcd((fs::path(out) / (f.camera + "_cloud.pcd")).string(), c);
+    write_pcd((fs::path(dir) / (f.camera + "_cloud.pcd")).string(), c);
     size_t obj_px = 0;
     for (int32_t id : f.object_id) obj_px += id > 0;
     const Eigen::Vector3d t = f.T_world_cam.translation();
@@ -94,11 +96,12 @@ int run(const Options& o) {
         100.0 * f.valid_count() / f.depth.size(), obj_px, c.size());
   }
   sim::RgbImage rgb = backend.renderer().render_rgb("overview", 848, 480);
-  write_rgb_png((fs::path(out) / "overview.png").string(), rgb.width, rgb.height, rgb.rgb);
+  write_rgb_png((fs::path(dir) / "overview.png").string(), rgb.width, rgb.height, rgb.rgb);
   for (const auto& c : cfg.cameras) {
     sim::RgbImage im = backend.renderer().render_rgb(c.name, c.width, c.height);
-    write_rgb_png((fs::path(out) / (c.name + "_rgb.png")).string(), im.width, im.height, im.rgb);
+    write_rgb_png((fs::path(dir) / (c.name + "_rgb.png")).string(), im.width, im.height, im.rgb);
   }
+  staged.commit();
   std::printf(
       "wrote %s/{overview.png, <camera>_{depth,depth_colour,segmentation,object_id,rgb}.png, "
       "<camera>_cloud.pcd, <camera>_camera.json}\n",

@@ -171,7 +171,13 @@ void expand_ring(const YAML::Node& n, const std::string& file, const std::string
 
 }  // namespace
 
+static ObjectPool pool_from_yaml(const std::string& path);
+
 ObjectPool load_pool(const std::string& path) {
+  return reading_yaml(path, [&] { return pool_from_yaml(path); });
+}
+
+static ObjectPool pool_from_yaml(const std::string& path) {
   ObjectPool pool;
   pool.file = path;
   YAML::Node root = load_yaml_map(path, "object pool");

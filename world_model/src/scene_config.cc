@@ -30,7 +30,13 @@ std::string resolve(const fs::path& dir, const std::string& p) {
   return fs::absolute(q).lexically_normal().string();
 }
 
+void rig_from_yaml(const std::string& path, SceneConfig& cfg);
+
 void load_rig(const std::string& path, SceneConfig& cfg) {
+  reading_yaml(path, [&] { rig_from_yaml(path, cfg); });
+}
+
+void rig_from_yaml(const std::string& path, SceneConfig& cfg) {
   YAML::Node r = load_yaml_map(path, "rig");
   check_keys(r, path, "", {"robot", "cameras", "box", "sensor", "field_mjcf"});
   const fs::path dir = fs::path(path).parent_path();
@@ -82,7 +88,13 @@ void load_rig(const std::string& path, SceneConfig& cfg) {
 
 }  // namespace
 
+static SceneConfig scene_from_yaml(const std::string& path);
+
 SceneConfig load_scene(const std::string& path) {
+  return reading_yaml(path, [&] { return scene_from_yaml(path); });
+}
+
+static SceneConfig scene_from_yaml(const std::string& path) {
   SceneConfig cfg;
   cfg.file = path;
   YAML::Node n = load_yaml_map(path, "scene");

@@ -62,6 +62,20 @@ class YamlFieldReader {
 void check_keys(const YAML::Node& map, const std::string& file, const std::string& prefix,
                 std::initializer_list<const char*> known);
 
+// Runs a reader's body so that no yaml-cpp exception escapes it: one a getter did not foresee (an
+// operator[] on a scalar, a conversion) becomes "FILE:LINE: unexpected structure (...)". Found by
+// fuzzing (tests/fuzz): such exceptions used to reach the user as "operator[] call on a scalar".
+template <class F>
+decltype(auto) reading_yaml(const std::string& file, F&& body) {
+  try {
+    return body();
+  } catch (const YAML::Exception& e) {
+    const std::string where =
+        e.mark.is_null() ? file : file + ":" + std::to_string(e.mark.line + 1);
+    throw input_error(where, "", "unexpected YAML structure (" + e.msg + ")");
+  }
+}
+
 // Reads the fields of `p` from `map` (a node of a file), e.g. read_fields(root["detector"], ...).
 template <class P>
 void read_fields(const YAML::Node& map, const std::string& file, const std::string& prefix, P& p,
@@ -80,6 +94,16 @@ inline std::string key(const std::string& field, const std::string& k) {
   return field.empty() ? k : field + "." + k;
 }
 
+// The value under `k` of the map `n`; null when absent or when `n` itself is absent or null. A
+// scalar or a list where a map belongs is an error naming the field (yaml-cpp would throw
+// BadSubscript from operator[] on a scalar).
+inline YAML::Node child(const YAML::Node& n, const std::string& k, const std::string& file,
+                        const std::string& field) {
+  if (!n.IsDefined() || n.IsNull()) return YAML::Node(YAML::NodeType::Undefined);
+  if (!n.IsMap()) throw input_error(file, field, "expected a map (key: value entries)");
+  return n[k];
+}
+
 template <typename T>
 T as(const YAML::Node& v, const std::string& file, const std::string& field, const char* expected) {
   try {
@@ -91,26 +115,30 @@ T as(const YAML::Node& v, const std::string& file, const std::string& field, con
 
 inline std::string get_string(const YAML::Node& n, const std::string& k, const std::string& file,
                               const std::string& field) {
-  if (!n[k]) throw input_error(file, key(field, k), "missing (expected a string)");
-  return as<std::string>(n[k], file, key(field, k), "a string");
+  if (!child(n, k, file, field))
+    throw input_error(file, key(field, k), "missing (expected a string)");
+  return as<std::string>(child(n, k, file, field), file, key(field, k), "a string");
 }
 
 inline std::string get_string(const YAML::Node& n, const std::string& k, const std::string& file,
                               const std::string& field, const std::string& def) {
-  return n[k] ? as<std::string>(n[k], file, key(field, k), "a string") : def;
+  return child(n, k, file, field)
+             ? as<std::string>(child(n, k, file, field), file, key(field, k), "a string")
+             : def;
 }
 
 inline double get_double(const YAML::Node& n, const std::string& k, const std::string& file,
                          const std::string& field) {
-  if (!n[k]) throw input_error(file, key(field, k), "missing (expected a number)");
-  const double v = as<double>(n[k], file, key(field, k), "a number");
+  if (!child(n, k, file, field))
+    throw input_error(file, key(field, k), "missing (expected a number)");
+  const double v = as<double>(child(n, k, file, field), file, key(field, k), "a number");
   if (!std::isfinite(v)) throw input_error(file, key(field, k), "expected a finite number");
   return v;
 }
 
 inline double get_double(const YAML::Node& n, const std::string& k, const std::string& file,
                          const std::string& field, double def) {
-  return n[k] ? get_double(n, k, file, field) : def;
+  return child(n, k, file, field) ? get_double(n, k, file, field) : def;
 }
 
 inline double positive(const YAML::Node& n, const std::string& k, const std::string& file,
@@ -122,23 +150,28 @@ inline double positive(const YAML::Node& n, const std::string& k, const std::str
 
 inline int get_int(const YAML::Node& n, const std::string& k, const std::string& file,
                    const std::string& field, int def) {
-  return n[k] ? as<int>(n[k], file, key(field, k), "an integer") : def;
+  return child(n, k, file, field)
+             ? as<int>(child(n, k, file, field), file, key(field, k), "an integer")
+             : def;
 }
 
 inline bool get_bool(const YAML::Node& n, const std::string& k, const std::string& file,
                      const std::string& field, bool def) {
-  return n[k] ? as<bool>(n[k], file, key(field, k), "true or false") : def;
+  return child(n, k, file, field)
+             ? as<bool>(child(n, k, file, field), file, key(field, k), "true or false")
+             : def;
 }
 
 inline std::vector<double> get_vec(const YAML::Node& n, const std::string& k,
                                    const std::string& file, const std::string& field, size_t len) {
   const std::string f = key(field, k);
-  if (!n[k])
+  const YAML::Node list = child(n, k, file, field);
+  if (!list)
     throw input_error(file, f, "missing (expected a list of " + std::to_string(len) + " numbers)");
-  if (!n[k].IsSequence() || n[k].size() != len)
+  if (!list.IsSequence() || list.size() != len)
     throw input_error(file, f, "expected a list of " + std::to_string(len) + " numbers");
   std::vector<double> v;
-  for (const auto& x : n[k]) {
+  for (const auto& x : list) {
     const double d = as<double>(x, file, f, "numbers");
     if (!std::isfinite(d)) throw input_error(file, f, "expected finite numbers");
     v.push_back(d);
@@ -154,7 +187,7 @@ inline Eigen::Vector3d get_vec3(const YAML::Node& n, const std::string& k, const
 
 inline Eigen::Vector3d get_vec3(const YAML::Node& n, const std::string& k, const std::string& file,
                                 const std::string& field, const Eigen::Vector3d& def) {
-  return n[k] ? get_vec3(n, k, file, field) : def;
+  return child(n, k, file, field) ? get_vec3(n, k, file, field) : def;
 }
 
 // `pos: [x, y, z]` (m) and `euler: [r, p, y]` (rad, fixed axes X then Y then Z, like URDF rpy).
