@@ -1,18 +1,22 @@
 find_package(GTest 1.12 REQUIRED CONFIG)
 include(GoogleTest)
 
+# Per-test time limit (s). Under ASan + UBSan + coverage instrumentation the simulation-heavy
+# suites run ~10x slower (FastPaths.ChooseTheSameGrasp...: 54 s release, > 600 s sanitize).
+if(VGRASP_SANITIZE)
+  set(VGRASP_TEST_TIMEOUT 2400)
+else()
+  set(VGRASP_TEST_TIMEOUT 600)
+endif()
+
 function(vgrasp_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main vgrasp_sim vgrasp_core_pcl mujoco::mujoco)
   target_compile_definitions(${name} PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
   # EGL needs no display; every suite can run headless under ctest.
-  set(env "")
-  if(VGRASP_SANITIZE AND name STREQUAL "test_render")
-    # Mesa's llvmpipe driver leaks 112 bytes that LeakSanitizer reports from an already unloaded
-    # module (no name to suppress by); leak checking stays on for every other suite.
-    set(env ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
-  endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${env})
+  # (Leak checking is on for every suite under the sanitize preset: Mesa's leak at driver unload
+  # is made attributable there, tests/sanitize/lsan.supp.)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
 endfunction()
 
 # Core's suites link core alone: no MuJoCo, no world model, no simulator (DESIGN.md §2; the
@@ -22,7 +26,7 @@ function(vgrasp_core_test name)
   # OctoMap to read the exported maps back (test_vcloud_map.cc).
   target_link_libraries(${name} PRIVATE GTest::gtest_main vgrasp_core vgrasp_core_pcl octomap octomath)
   target_compile_definitions(${name} PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
 endfunction()
 
 vgrasp_core_test(test_core core/test_atomic_file.cc core/test_background.cc core/test_frame_cloud.cc core/test_point_types.cc core/test_vcloud_map.cc core/test_candidates_filters.cc core/test_classifier.cc core/test_counting.cc core/test_hand_clearance.cc)
@@ -47,7 +51,7 @@ vgrasp_test(test_execution sim/test_execution.cc)
 add_executable(test_protocol bench/test_protocol.cc)
 target_link_libraries(test_protocol PRIVATE GTest::gtest_main vgrasp_bench)
 target_compile_definitions(test_protocol PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
-gtest_discover_tests(test_protocol DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(test_protocol DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
 vgrasp_test(test_run_config sim/test_run_config.cc)
 vgrasp_test(test_experiment sim/test_experiment.cc)
 target_link_libraries(test_experiment PRIVATE nlohmann_json::nlohmann_json)
@@ -56,7 +60,7 @@ add_executable(test_kill9 sim/test_kill9.cc)
 target_link_libraries(test_kill9 PRIVATE GTest::gtest_main vgrasp_core)
 target_compile_definitions(test_kill9 PRIVATE VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
 add_dependencies(test_kill9 vgrasp)
-gtest_discover_tests(test_kill9 DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+gtest_discover_tests(test_kill9 DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT} RUN_SERIAL TRUE)
 vgrasp_test(test_hold sim/test_hold.cc)
 vgrasp_test(test_calibration hardware/test_calibration.cc)
 target_link_libraries(test_calibration PRIVATE vgrasp_calibration)
@@ -95,7 +99,7 @@ add_test(NAME LinkRooms.CoreAndHardwareDoNotLinkTheSimulator
 add_executable(test_cli_options tools/test_cli_options.cc ${VGRASP_SOURCE_DIR}/tools/cli/options.cc)
 target_link_libraries(test_cli_options PRIVATE GTest::gtest_main vgrasp_core)
 target_compile_definitions(test_cli_options PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
-gtest_discover_tests(test_cli_options DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(test_cli_options DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
 
 if(VGRASP_FUZZ)
   add_subdirectory(fuzz)

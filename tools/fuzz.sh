@@ -18,6 +18,8 @@ cmake --build --preset sanitize --target "${targets[@]/#/fuzz_}" >/dev/null || e
 export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 export LSAN_OPTIONS=suppressions=$PWD/tests/sanitize/lsan.supp
+# Each exec writes its input to a file: on tmpfs that costs no disk I/O.
+[ -d /dev/shm ] && export TMPDIR=${TMPDIR:-/dev/shm}
 mkdir -p build/sanitize/fuzz_artifacts build/sanitize/fuzz_logs
 
 run_one() {

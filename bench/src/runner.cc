@@ -62,40 +62,30 @@ class FolderLock {
   int fd_ = -1;
 };
 
-// Writes OUT/manifest.json, or checks the folder's against this run's; keys only one side has
-// are differences too, except scene files of backgrounds the folder has not run yet.
+// Reads OUT/manifest.json into `was` (false when the folder has none).
+bool read_manifest(const std::string& path, std::map<std::string, std::string>& was) {
+  if (!fs::exists(path)) return false;
+  try {
+    std::ifstream in(path);
+    was = nlohmann::json::parse(in).get<std::map<std::string, std::string>>();
+  } catch (const std::exception& e) {
+    throw input_error(path, "", std::string("not a manifest (") + e.what() + ")");
+  }
+  return true;
+}
+
+// Writes OUT/manifest.json, or checks the folder's against this run's (manifest_differences).
 void check_manifest(const std::string& out, const Manifest& now) {
   const std::string path = (fs::path(out) / "manifest.json").string();
-  std::map<std::string, std::string> mine(now.begin(), now.end());
-  if (fs::exists(path)) {
-    std::map<std::string, std::string> was;
-    try {
-      std::ifstream in(path);
-      was = nlohmann::json::parse(in).get<std::map<std::string, std::string>>();
-    } catch (const std::exception& e) {
-      throw input_error(path, "", std::string("not a manifest (") + e.what() + ")");
-    }
-    std::string diff;
-    int n = 0;
-    auto note = [&](const std::string& k, const std::string& a, const std::string& b) {
-      if (++n <= 8) diff += "\n  " + k + ": folder " + a + ", this run " + b;
-    };
-    for (const auto& [k, v] : was) {
-      const auto it = mine.find(k);
-      if (it == mine.end()) {
-        if (k.rfind("scene.", 0) != 0) note(k, "'" + v + "'", "(not set)");
-      } else if (it->second != v) {
-        note(k, "'" + v + "'", "'" + it->second + "'");
-      }
-    }
-    for (const auto& [k, v] : mine)
-      if (!was.count(k) && k.rfind("scene.", 0) != 0) note(k, "(not set)", "'" + v + "'");
-    if (n > 0)
-      throw input_error(path, "",
-                        "this folder was produced with other settings (" + std::to_string(n) +
-                            " differ):" + diff + "\nuse another --out folder");
+  int n = 0;
+  const std::string diff = manifest_differences(out, now, &n);
+  if (n > 0)
+    throw input_error(path, "",
+                      "this folder was produced with other settings (" + std::to_string(n) +
+                          " differ):" + diff + "\nuse another --out folder, or --new-folder");
+  std::map<std::string, std::string> mine(now.begin(), now.end()), was;
+  if (read_manifest(path, was))
     for (const auto& [k, v] : was) mine.emplace(k, v);  // keep the scenes it ran
-  }
   write_file_atomic(path, nlohmann::json(mine).dump(2) + "\n");
 }
 
@@ -199,6 +189,42 @@ Manifest experiment_manifest(const ExperimentParams& p) {
           {"experiment.clearance", p.clearance ? "true" : "false"},
           {"experiment.scorer", p.scorer},
           {"experiment.oracle_k", p.scorer == "oracle-physics" ? std::to_string(p.oracle_k) : "-"}};
+}
+
+std::string manifest_differences(const std::string& out, const Manifest& now, int* count) {
+  const std::string path = (fs::path(out) / "manifest.json").string();
+  std::map<std::string, std::string> mine(now.begin(), now.end()), was;
+  int n = 0;
+  std::string diff;
+  if (read_manifest(path, was)) {
+    auto note = [&](const std::string& k, const std::string& a, const std::string& b) {
+      if (++n <= 8) diff += "\n  " + k + ": folder " + a + ", this run " + b;
+    };
+    for (const auto& [k, v] : was) {
+      const auto it = mine.find(k);
+      if (it == mine.end()) {
+        if (k.rfind("scene.", 0) != 0) note(k, "'" + v + "'", "(not set)");
+      } else if (it->second != v) {
+        note(k, "'" + v + "'", "'" + it->second + "'");
+      }
+    }
+    for (const auto& [k, v] : mine)
+      if (!was.count(k) && k.rfind("scene.", 0) != 0) note(k, "(not set)", "'" + v + "'");
+  }
+  if (count) *count = n;
+  return diff;
+}
+
+std::string folder_for(const std::string& out, const Manifest& now) {
+  std::string base = out;
+  while (base.size() > 1 && base.back() == '/') base.pop_back();
+  for (int i = 1; i < 1000; ++i) {
+    const std::string f = i == 1 ? base : base + "-" + std::to_string(i);
+    int n = 0;
+    manifest_differences(f, now, &n);
+    if (n == 0) return f;
+  }
+  throw Error(out + ": 999 folders " + base + "-N exist with other settings");
 }
 
 int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,

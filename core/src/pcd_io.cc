@@ -13,6 +13,7 @@
 
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/path_check.h"
 #include "vgrasp/core/pcl_conversions.h"
 
 namespace vgrasp {
@@ -170,7 +171,8 @@ void check_pcd(const std::string& path) {
 }  // namespace
 
 Cloud read_pcd(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw Error(path + ": file not found (expected a PCD cloud)");
+  if (const std::string why = why_missing(path); !why.empty())
+    throw Error(path + ": file " + why + " (expected a PCD cloud)");
   check_pcd(path);
   pcl::PointCloud<pcl::PointXYZ> pc;
   pcl::PCDReader reader;

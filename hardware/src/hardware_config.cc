@@ -5,6 +5,7 @@
 
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/param_fields.h"
+#include "vgrasp/core/path_check.h"
 #include "vgrasp/world_model/yaml_input.h"
 
 namespace fs = std::filesystem;
@@ -41,7 +42,8 @@ static HardwareConfig config_from_yaml(const std::string& path) {
   c.file = path;
   c.scene = resolve(path, world_model::yu::get_string(y, "scene", path, "", ""));
   if (c.scene.empty()) throw input_error(path, "scene", "missing (the scene YAML of the set-up)");
-  if (!fs::exists(c.scene)) throw input_error(path, "scene", "no such file: " + c.scene);
+  if (const std::string why = why_missing(c.scene); !why.empty())
+    throw input_error(path, "scene", "no such file (" + why + "): " + c.scene);
   if (const YAML::Node s = y["background_seed"]) {
     try {
       c.background_seed = s.as<uint64_t>();

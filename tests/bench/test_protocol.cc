@@ -511,6 +511,38 @@ TEST(ExperimentFolder, ARerunUnderOtherSettingsIsRefusedSayingWhatDiffers) {
   EXPECT_EQ(more.run(out, kStages, {{"detector.cost.visibility", "0.4"}}), 1);
 }
 
+// `--new-folder`: instead of refusing, the first of OUT-2, OUT-3, ... that is new or has these
+// settings; never a folder with other settings.
+TEST(ExperimentFolder, NewFolderOnRequestPicksTheFirstWithTheseSettings) {
+  Folder f;
+  const fs::path out = fresh_dir("vgrasp_folder_new");
+  fs::remove_all(out.string() + "-2");
+  fs::remove_all(out.string() + "-3");
+  const Manifest a = {{"detector.cost.visibility", "0.4"}},
+                 b = {{"detector.cost.visibility", "0.5"}};
+  auto full = [&](const Manifest& extra) {
+    Manifest m = experiment_manifest(f.p);
+    m.insert(m.end(), extra.begin(), extra.end());
+    return m;
+  };
+  EXPECT_EQ(folder_for(out.string(), full(a)), out.string());  // empty: itself
+  EXPECT_EQ(f.run(out, kStages, a), 3);
+  EXPECT_EQ(folder_for(out.string(), full(a)), out.string());  // same settings: itself
+  int n = -1;
+  EXPECT_NE(manifest_differences(out.string(), full(b), &n).find("detector.cost.visibility"),
+            std::string::npos);
+  EXPECT_EQ(n, 1);
+  const std::string second = folder_for(out.string() + "/", full(b));
+  EXPECT_EQ(second, out.string() + "-2");
+  EXPECT_EQ(f.run(second, kStages, b), 3);
+  EXPECT_EQ(folder_for(out.string(), full(b)), out.string() + "-2");  // found again
+  Folder g = f;
+  g.p.first_seed = 2000;
+  Manifest c = experiment_manifest(g.p);
+  c.insert(c.end(), a.begin(), a.end());
+  EXPECT_EQ(folder_for(out.string(), c), out.string() + "-3");
+}
+
 TEST(ExperimentFolder, ABadRoundFileIsRunAgainAndTheLogIsTheSame) {
   Folder f;
   const fs::path out = fresh_dir("vgrasp_folder_bad_round");

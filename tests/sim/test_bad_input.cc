@@ -197,6 +197,23 @@ TEST(BadInput, AScalarWhereAMapBelongsNamesTheFileAndField) {
   EXPECT_NE(pe.find("parts[0]"), std::string::npos) << pe;
 }
 
+// Found by fuzzing (tests/fuzz/fuzz_pool_yaml.cc): a mesh name longer than the system allows made
+// std::filesystem::exists throw filesystem_error out of the pool reader (the CLI printed
+// "filesystem error: status: File name too long"). Now it is an error naming the file.
+TEST(BadInput, AnOverlongPathIsAnErrorNamingTheFile) {
+  const fs::path d = tmpdir();
+  const std::string long_name(5000, 'a');
+  std::ofstream(d / "long_mesh.yaml")
+      << "objects:\n  - {name: m, mass: 0.02, mesh: " << long_name << ".obj}\n";
+  const std::string e = error_of([&] { load_pool((d / "long_mesh.yaml").string()); });
+  EXPECT_EQ(e, (d / (long_name + ".obj")).string() +
+                   ": mesh file cannot be looked up (File name too long)");
+  std::ofstream(d / "long_rig.yaml") << "name: x\nrig: " << long_name << "\npool: " << kScenes
+                                     << "../models/objects/pool.yaml\nbackground: {type: steps}\n";
+  const std::string r = error_of([&] { load_scene((d / "long_rig.yaml").string()); });
+  EXPECT_EQ(r.rfind((d / long_name).string() + ": rig file cannot be looked up", 0), 0u) << r;
+}
+
 // Issue 15: keys the readers do not know were ignored (a misspelt `frction` kept the default);
 // now each is an error naming the file, line and path. NaN vertices were accepted by the pool and
 // failed in some rounds only; now the pool names the mesh.

@@ -163,7 +163,7 @@ int run(const Options& o) {
   ds.model_path = o.text("--model").value_or(
       (fs::path(VGRASP_SOURCE_DIR) / "models/classifier/lenet_15ch.onnx").string());
   ds.params = rc.detector;
-  const std::string out = o.text("--out").value_or("results/experiment");
+  std::string out = o.text("--out").value_or("results/experiment");
   sim::SimRoundOptions so;
   so.scenes_dir = kScenes;
   so.noise = !o.flag("--no-noise");
@@ -193,6 +193,15 @@ int run(const Options& o) {
   manifest.emplace_back("sim.completeness_height", format_number(so.completeness_height));
   manifest.emplace_back("sim.diagnose", so.diagnose ? "true" : "false");
   manifest.emplace_back("backend", backend);
+  if (o.flag("--new-folder")) {
+    bench::Manifest full = bench::experiment_manifest(p);
+    full.insert(full.end(), manifest.begin(), manifest.end());
+    const std::string chosen = bench::folder_for(out, full);
+    if (chosen != out)
+      std::fprintf(stderr, "vgrasp: %s was produced with other settings; writing to %s\n",
+                   out.c_str(), chosen.c_str());
+    out = chosen;
+  }
   const int ran =
       bench::run_experiment(stages, p, bench::classifier_detectors(ds), source, out, manifest);
   write_tables(out);
@@ -246,6 +255,9 @@ const Command& experiment_command() {
        {"--no-noise", nullptr, "ideal depth (no D435 noise model)"},
        {"--completeness-height", "H", "top of the field volume for eq. 3, m (default 0.1)"},
        {"--out", "DIR", "output folder (default results/experiment)"},
+       {"--new-folder", nullptr,
+        "when --out was produced with other settings, use the first of OUT-2, OUT-3, ...\n"
+        "that is new or has these settings (default: refuse, listing what differs)"},
        {"--model", "FILE.onnx", "the step VI classifier (default the shipped LeNet)"},
        {"--scorer", "S",
         "step VI: onnx (the shipped LeNet), or an oracle from the ground truth:\n"

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/path_check.h"
 #include "vgrasp/world_model/yaml_input.h"
 
 namespace fs = std::filesystem;
@@ -72,7 +73,8 @@ const ObjectSpec& ObjectPool::find(const std::string& name) const {
 }
 
 MeshData load_mesh(const std::string& path, double scale) {
-  if (!fs::exists(path)) throw input_error(path, "", "mesh file not found");
+  if (const std::string why = why_missing(path); !why.empty())
+    throw input_error(path, "", "mesh file " + why);
   Assimp::Importer imp;
   const aiScene* sc = imp.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                              aiProcess_PreTransformVertices);
@@ -252,7 +254,8 @@ static ObjectPool pool_from_yaml(const std::string& path) {
       s.mesh = load_mesh(mp.string(), scale);
     } else {
       const fs::path mp = dir / yu::get_string(o, "mjcf", path, f);
-      if (!fs::exists(mp)) throw input_error(path, f + ".mjcf", "file not found: " + mp.string());
+      if (const std::string why = why_missing(mp.string()); !why.empty())
+        throw input_error(path, f + ".mjcf", "file " + why + ": " + mp.string());
       s.mjcf_file = fs::absolute(mp).lexically_normal().string();
       // Compile it alone now, so a broken file is named here and not deep inside a round.
       char err[1024] = "";

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/path_check.h"
 #include "vgrasp/world_model/yaml_input.h"
 
 namespace fs = std::filesystem;
@@ -44,15 +45,15 @@ void rig_from_yaml(const std::string& path, SceneConfig& cfg) {
   const YAML::Node rob = r["robot"];
   check_keys(rob, path, "robot", {"mjcf", "hand_mjcf", "pos", "euler", "park"});
   cfg.robot_file = resolve(dir, yu::get_string(rob, "mjcf", path, "robot"));
-  if (!fs::exists(cfg.robot_file))
-    throw input_error(path, "robot.mjcf", "file not found: " + cfg.robot_file);
+  if (const std::string why = why_missing(cfg.robot_file); !why.empty())
+    throw input_error(path, "robot.mjcf", "file " + why + ": " + cfg.robot_file);
   cfg.hand_file = resolve(
       dir, yu::get_string(rob, "hand_mjcf", path, "robot", "../models/kg2_hand/kg2_hand.xml"));
   // The fixed field: the rig's own (relative to the rig file), or the shipped one.
   cfg.field_file = resolve(
       dir, yu::get_string(r, "field_mjcf", path, "", VGRASP_SOURCE_DIR "/models/field/field.xml"));
-  if (!fs::exists(cfg.field_file))
-    throw input_error(path, "field_mjcf", "file not found: " + cfg.field_file);
+  if (const std::string why = why_missing(cfg.field_file); !why.empty())
+    throw input_error(path, "field_mjcf", "file " + why + ": " + cfg.field_file);
   cfg.T_world_base = yu::get_pose(rob, path, "robot");
   cfg.park_qpos = yu::get_vec(rob, "park", path, "robot", 6);
 

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <filesystem>
 
+#include "vgrasp/core/path_check.h"
+
 namespace vgrasp::world_model {
 
 // Scene, rig, pool, configuration and hardware files are a few kB; yaml-cpp builds a node tree of
@@ -11,7 +13,8 @@ namespace vgrasp::world_model {
 constexpr std::uintmax_t kMaxYamlBytes = 4u << 20;
 
 YAML::Node load_yaml_map(const std::string& path, const std::string& what) {
-  if (!std::filesystem::exists(path)) throw input_error(path, "", what + " file not found");
+  if (const std::string why = why_missing(path); !why.empty())
+    throw input_error(path, "", what + " file " + why);
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec) throw input_error(path, "", "cannot read the " + what + " file (" + ec.message() + ")");

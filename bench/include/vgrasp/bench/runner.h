@@ -36,6 +36,12 @@ DetectorSourceFactory classifier_detectors(const DetectorSetup& setup);
 // stage list are not in it: more rounds or stages extend a folder.
 using Manifest = std::vector<std::pair<std::string, std::string>>;
 Manifest experiment_manifest(const ExperimentParams& p);
+// The keys in which OUT/manifest.json differs from `now` ("" and *count 0 when it has none or
+// equals it; "scene." keys only one side has are not differences: new stages extend a folder).
+std::string manifest_differences(const std::string& out, const Manifest& now, int* count);
+// `--new-folder`: OUT itself when it is new or was produced with these settings, otherwise the
+// first OUT-2, OUT-3, ... that is; never a folder with other settings.
+std::string folder_for(const std::string& out, const Manifest& now);
 
 // Runs every (stage, round) not already in OUT/rounds, then writes OUT/trials.jsonl and
 // OUT/timings.jsonl. Returns the number of rounds run now (0: everything was in the log).

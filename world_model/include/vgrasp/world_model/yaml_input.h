@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <string>
 #include <type_traits>
@@ -64,7 +65,8 @@ void check_keys(const YAML::Node& map, const std::string& file, const std::strin
 
 // Runs a reader's body so that no yaml-cpp exception escapes it: one a getter did not foresee (an
 // operator[] on a scalar, a conversion) becomes "FILE:LINE: unexpected structure (...)". Found by
-// fuzzing (tests/fuzz): such exceptions used to reach the user as "operator[] call on a scalar".
+// fuzzing (tests/fuzz): such exceptions used to reach the user as "operator[] call on a scalar";
+// likewise a std::filesystem error for a path the file names.
 template <class F>
 decltype(auto) reading_yaml(const std::string& file, F&& body) {
   try {
@@ -73,6 +75,11 @@ decltype(auto) reading_yaml(const std::string& file, F&& body) {
     const std::string where =
         e.mark.is_null() ? file : file + ":" + std::to_string(e.mark.line + 1);
     throw input_error(where, "", "unexpected YAML structure (" + e.msg + ")");
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the file names that the system cannot look up (too long, not a folder, ...).
+    throw input_error(
+        file, "",
+        "a path it names cannot be used: " + e.path1().string() + " (" + e.code().message() + ")");
   }
 }
 
