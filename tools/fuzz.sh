@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 runs=${1:-1000000}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(scene_yaml pool_yaml hardware_config pcd trial_log)
+[ ${#targets[@]} -gt 0 ] || targets=(pool_yaml scene_yaml hardware_config pcd trial_log)
 ./tools/setup.sh >/dev/null
 [ -f build/sanitize/build.ninja ] || cmake --preset sanitize >/dev/null
 cmake --build --preset sanitize --target "${targets[@]/#/fuzz_}" >/dev/null || exit 1
@@ -31,8 +31,8 @@ run_one() {
     "$corpus" tests/fuzz/corpus/$t >"$log" 2>&1
   local rc=$?
   local execs cov
-  execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$')
-  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*$')
+  execs=$(grep -a -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$')
+  cov=$(grep -a -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*$')
   local crashes
   crashes=$(ls build/sanitize/fuzz_artifacts/ 2>/dev/null | grep -c "^$t-" || true)
   printf '%-16s exit %d  executions %s  coverage %s edges  corpus %s inputs  crash files %s  %d s\n' \
@@ -41,20 +41,8 @@ run_one() {
 }
 
 echo "tools/fuzz.sh $runs ${targets[*]} — $(date -u +%F) $(git rev-parse --short HEAD) $(clang --version | head -1)"
-status=0
-for ((i = 0; i < ${#targets[@]}; i += 2)); do
-  run_one "${targets[i]}" > build/sanitize/fuzz_logs/summary_a &
-  a=$!
-  b=""
-  if [ $((i + 1)) -lt ${#targets[@]} ]; then
-    run_one "${targets[i + 1]}" > build/sanitize/fuzz_logs/summary_b &
-    b=$!
-  fi
-  wait $a || status=1
-  cat build/sanitize/fuzz_logs/summary_a
-  if [ -n "$b" ]; then
-    wait $b || status=1
-    cat build/sanitize/fuzz_logs/summary_b
-  fi
-done
-exit $status
+# Two at a time, the slowest (the pool: meshes and MJCF objects load each time) first; a line per
+# target as it finishes.
+export -f run_one
+export runs
+printf '%s\n' "${targets[@]}" | xargs -P 2 -I{} bash -c 'run_one {}'
