@@ -197,6 +197,31 @@ TEST(BadInput, AScalarWhereAMapBelongsNamesTheFileAndField) {
   EXPECT_NE(pe.find("parts[0]"), std::string::npos) << pe;
 }
 
+// Found by fuzzing under UBSan (tests/fuzz/fuzz_scene_yaml.cc): `cells: [4, 4e74]` was read as
+// doubles and cast to int — undefined behaviour before the range check. Now integers are read as
+// integers and checked first; a fraction is an error too (it was truncated).
+TEST(BadInput, HugeOrFractionalCountsAreErrorsNotCasts) {
+  const fs::path d = tmpdir();
+  auto scene = [&](const std::string& name, const std::string& cells) {
+    std::ofstream(d / name) << "name: x\nrig: " << kScenes << "rig_fig13.yaml\npool: " << kScenes
+                            << "../models/objects/pool.yaml\nbackground:\n  type: steps\n  cells: "
+                            << cells << "\n";
+    return (d / name).string();
+  };
+  for (const char* cells :
+       {"[4, 444444444444444444444444444444444444444444444444444444444444444444444444444]",
+        "[4, 4e74]", "[4.5, 3]", "[0, 3]", "[4, -2147483649]"}) {
+    const std::string f = scene("cells.yaml", cells);
+    EXPECT_EQ(error_of([&] { load_scene(f); }),
+              f + ": background.cells: expected a list of 2 integers in 1..20")
+        << cells;
+  }
+  const std::string ok = scene("cells_ok.yaml", "[3, 20]");
+  const auto cfg = load_scene(ok);
+  EXPECT_EQ(cfg.background.cells_x, 3);
+  EXPECT_EQ(cfg.background.cells_y, 20);
+}
+
 // Found by fuzzing (tests/fuzz/fuzz_pool_yaml.cc): a mesh name longer than the system allows made
 // std::filesystem::exists throw filesystem_error out of the pool reader (the CLI printed
 // "filesystem error: status: File name too long"). Now it is an error naming the file.

@@ -74,11 +74,9 @@ void rig_from_yaml(const std::string& path, SceneConfig& cfg) {
     cs.position = Eigen::Vector3d(dist * std::cos(az), dist * std::sin(az), z);
     cs.fovy = yu::positive(c, "fovy", path, f);
     if (cs.fovy >= M_PI) throw input_error(path, f + ".fovy", "expected radians in (0, pi)");
-    auto res = yu::get_vec(c, "resolution", path, f, 2);
-    cs.width = static_cast<int>(res[0]);
-    cs.height = static_cast<int>(res[1]);
-    if (cs.width < 16 || cs.height < 16 || cs.width > 4096 || cs.height > 4096)
-      throw input_error(path, f + ".resolution", "expected [width, height] in 16..4096 px");
+    const auto res = yu::get_ints(c, "resolution", path, f, 2, 16, 4096);  // [width, height] px
+    cs.width = res[0];
+    cs.height = res[1];
     cfg.cameras.push_back(cs);
   }
   read_fields(r["box"], path, "box", cfg.box);
@@ -132,11 +130,9 @@ static SceneConfig scene_from_yaml(const std::string& path) {
     throw input_error(path, "background.type",
                       "unknown '" + type + "' (expected steps, pillars or tabletop)");
   if (bg["cells"]) {
-    auto c = yu::get_vec(bg, "cells", path, "background", 2);
-    b.cells_x = static_cast<int>(c[0]);
-    b.cells_y = static_cast<int>(c[1]);
-    if (b.cells_x < 1 || b.cells_y < 1 || b.cells_x > 20 || b.cells_y > 20)
-      throw input_error(path, "background.cells", "expected [nx, ny] in 1..20");
+    const auto c = yu::get_ints(bg, "cells", path, "background", 2, 1, 20);  // [nx, ny]
+    b.cells_x = c[0];
+    b.cells_y = c[1];
   }
   read_fields(bg, path, "background", b, {"type", "cells"});
   if (b.max_layers < b.min_layers)

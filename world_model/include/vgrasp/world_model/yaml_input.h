@@ -186,6 +186,31 @@ inline std::vector<double> get_vec(const YAML::Node& n, const std::string& k,
   return v;
 }
 
+// A list of `len` integers in lo..hi (pixels, cells). Read as integers and range-checked before any
+// narrowing: a number read as a double and cast to int was undefined behaviour for 4e74 (found by
+// fuzzing the scene reader under UBSan).
+inline std::vector<int> get_ints(const YAML::Node& n, const std::string& k, const std::string& file,
+                                 const std::string& field, size_t len, int lo, int hi) {
+  const std::string f = key(field, k);
+  const std::string expected = "expected a list of " + std::to_string(len) + " integers in " +
+                               std::to_string(lo) + ".." + std::to_string(hi);
+  const YAML::Node list = child(n, k, file, field);
+  if (!list) throw input_error(file, f, "missing (" + expected + ")");
+  if (!list.IsSequence() || list.size() != len) throw input_error(file, f, expected);
+  std::vector<int> v;
+  for (const auto& x : list) {
+    long long i = 0;
+    try {
+      i = x.as<long long>();
+    } catch (const YAML::Exception&) {
+      throw input_error(file, f, expected);
+    }
+    if (i < lo || i > hi) throw input_error(file, f, expected);
+    v.push_back(static_cast<int>(i));
+  }
+  return v;
+}
+
 inline Eigen::Vector3d get_vec3(const YAML::Node& n, const std::string& k, const std::string& file,
                                 const std::string& field) {
   auto v = get_vec(n, k, file, field, 3);
