@@ -1,7 +1,7 @@
 // What every fuzz target shares: a private workspace that mirrors the repository's layout (so the
 // seed inputs' relative paths resolve), the bytes written to the file a reader is given, and the
 // contract being fuzzed — a reader either succeeds or throws one vgrasp::Error whose message
-// starts with the name of a file ("FILE: FIELD: what was expected"). Any other exception, a crash,
+// starts with the (absolute) name of a file ("FILE: FIELD: what was expected"). Any other exception, a crash,
 // a sanitizer report, a leak or a message naming no file is a finding (libFuzzer stops on it).
 #pragma once
 
@@ -57,9 +57,10 @@ void expect_clean(F&& read) {
   try {
     read();
   } catch (const Error& e) {
+    // Readers resolve every path to an absolute one, so a message naming a file starts with "/"
+    // and has "FILE: " before what was wrong (the file may be one the input names, anywhere).
     const std::string msg = e.what();
-    const std::string w = workspace().string(), repo = VGRASP_SOURCE_DIR;
-    if (msg.rfind(w, 0) != 0 && msg.rfind(repo, 0) != 0) {
+    if (msg.empty() || msg[0] != '/' || msg.find(": ") == std::string::npos) {
       std::fprintf(stderr, "fuzz: an error that names no file: %s\n", msg.c_str());
       std::abort();
     }
