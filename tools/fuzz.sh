@@ -43,6 +43,8 @@ run_one() {
 echo "tools/fuzz.sh $runs ${targets[*]} — $(date -u +%F) $(git rev-parse --short HEAD) $(clang --version | head -1)"
 # Two at a time, the slowest (the pool: meshes and MJCF objects load each time) first; a line per
 # target as it finishes.
+# Stopping this script stops its fuzzers too (they are in its process group).
+trap 'trap - TERM; kill 0' INT TERM
 export -f run_one
 export runs
 printf '%s\n' "${targets[@]}" | xargs -P 2 -I{} bash -c 'run_one {}'

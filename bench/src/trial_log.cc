@@ -1,7 +1,10 @@
 #include "vgrasp/bench/trial_log.h"
 
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "vgrasp/core/enum_names.h"
 #include "vgrasp/core/error.h"
@@ -11,6 +14,31 @@ using nlohmann::json;
 namespace vgrasp::bench {
 
 namespace {
+
+// Integers are read as integers and range-checked: nlohmann converts a float to int with a cast,
+// undefined behaviour for 4.4e37 (found by fuzzing this reader under UBSan), and a fraction was
+// silently truncated.
+template <class T>
+T integer(const json& v, const char* key) {
+  const std::string what = std::string(key) + ": expected an integer in " +
+                           std::to_string(std::numeric_limits<T>::min()) + ".." +
+                           std::to_string(std::numeric_limits<T>::max());
+  if (!v.is_number_integer()) throw std::invalid_argument(what);
+  if (v.is_number_unsigned()) {
+    const uint64_t u = v.get<uint64_t>();
+    if (u > static_cast<uint64_t>(std::numeric_limits<T>::max())) throw std::invalid_argument(what);
+    return static_cast<T>(u);
+  }
+  const int64_t i = v.get<int64_t>();
+  if (i < static_cast<int64_t>(std::numeric_limits<T>::min()) ||
+      (i > 0 && static_cast<uint64_t>(i) > static_cast<uint64_t>(std::numeric_limits<T>::max())))
+    throw std::invalid_argument(what);
+  return static_cast<T>(i);
+}
+int int_at(const json& j, const char* k) { return integer<int>(j.at(k), k); }
+int int_or(const json& j, const char* k, int def) {
+  return j.contains(k) ? integer<int>(j.at(k), k) : def;
+}
 
 json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 Eigen::Vector3d vec(const json& j) {
@@ -26,7 +54,7 @@ json stage_json(const StageSpec& s) {
 StageSpec stage_from(const json& j) {
   StageSpec s;
   s.background = j.at("background").get<std::string>();
-  s.cameras = j.at("cameras").get<int>();
+  s.cameras = int_at(j, "cameras");
   s.detector = detector_from_name(j.at("detector").get<std::string>());
   return s;
 }
@@ -163,33 +191,33 @@ TrialRecord trial_record_from_json(const std::string& line, const std::string& f
           (r.event != TrialEvent::Round || std::string(k) == "scorer"))
         r.absent.emplace_back(k);
     r.stage = stage_at(j, file, line_no);
-    r.round = j.at("round").get<int>();
+    r.round = int_at(j, "round");
     if (r.event == TrialEvent::Round) {
-      r.seed = j.at("seed").get<uint64_t>();
+      r.seed = integer<uint64_t>(j.at("seed"), "seed");
       r.protocol = j.value("protocol", std::string("paper"));
-      r.objects_placed = j.at("objects_placed").get<int>();
+      r.objects_placed = int_at(j, "objects_placed");
       r.completeness = j.at("completeness").get<double>();
       r.skip_background = j.value("skip_background", false);
       r.clearance = j.value("clearance", false);
       r.scorer = j.value("scorer", std::string("onnx"));  // logs before scorers
-      r.oracle_k = j.value("oracle_k", 0);
+      r.oracle_k = int_or(j, "oracle_k", 0);
       return r;
     }
-    r.trial = j.at("trial").get<int>();
-    r.detection = j.at("detection").get<int>();
+    r.trial = int_at(j, "trial");
+    r.detection = int_at(j, "detection");
     if (r.event == TrialEvent::Fault) {
       r.phase = j.value("phase", std::string());
       r.detail = j.value("detail", std::string());
       return r;
     }
     r.scorer = j.value("scorer", std::string("onnx"));
-    r.poses = j.value("poses", 0);  // 0 in logs before N was counted as poses
-    r.candidates = j.at("candidates").get<int>();
-    r.after_keypoints = j.value("after_keypoints", 0);
-    r.after_filters = j.at("after_filters").get<int>();
-    r.scored = j.value("scored", 0);
-    r.classified_good = j.value("classified_good", 0);
-    r.reachable = j.value("reachable", 0);
+    r.poses = int_or(j, "poses", 0);  // 0 in logs before N was counted as poses
+    r.candidates = int_at(j, "candidates");
+    r.after_keypoints = int_or(j, "after_keypoints", 0);
+    r.after_filters = int_at(j, "after_filters");
+    r.scored = int_or(j, "scored", 0);
+    r.classified_good = int_or(j, "classified_good", 0);
+    r.reachable = int_or(j, "reachable", 0);
     r.lost_at = j.value("lost_at", std::string(r.event == TrialEvent::NoGrasp ? "?" : ""));
     if (r.event != TrialEvent::NoGrasp) {
       const json& g = j.at("grasp");
@@ -213,7 +241,7 @@ TrialRecord trial_record_from_json(const std::string& line, const std::string& f
       r.label_physics_outcome = j.value("label_physics_outcome", std::string());
       if (r.event == TrialEvent::Attempt) r.success = j.at("success").get<bool>();
     }
-    r.objects_in_field = j.value("objects_in_field", 0);
+    r.objects_in_field = int_or(j, "objects_in_field", 0);
     r.trial_over = j.at("trial_over").get<bool>();
     return r;
   });
@@ -225,9 +253,9 @@ TimingRecord timing_record_from_json(const std::string& line, const std::string&
     const json j = json::parse(line);
     TimingRecord t;
     t.stage = stage_at(j, file, line_no);
-    t.round = j.value("round", 0);
-    t.trial = j.value("trial", 0);
-    t.detection = j.value("detection", 0);
+    t.round = int_or(j, "round", 0);
+    t.trial = int_or(j, "trial", 0);
+    t.detection = int_or(j, "detection", 0);
     t.seconds_detection = j.at("seconds_detection").get<double>();
     t.seconds_perception = j.value("seconds_perception", 0.0);
     t.seconds_images = j.value("seconds_images", 0.0);

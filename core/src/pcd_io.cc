@@ -68,7 +68,8 @@ uint64_t whole(const std::string& path, const std::string& key, const std::strin
   return x;
 }
 
-void check_pcd(const std::string& path) {
+// Returns the number of points the header declares.
+uint64_t check_pcd(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Error(path + ": cannot open (expected a PCD cloud)");
   const auto fail = [&](const std::string& what) { return Error(path + ": PCD header: " + what); };
@@ -166,6 +167,7 @@ void check_pcd(const std::string& path) {
   } else {
     throw fail("DATA: expected ascii, binary or binary_compressed, got '" + data + "'");
   }
+  return points;
 }
 
 }  // namespace
@@ -173,7 +175,9 @@ void check_pcd(const std::string& path) {
 Cloud read_pcd(const std::string& path) {
   if (const std::string why = why_missing(path); !why.empty())
     throw Error(path + ": file " + why + " (expected a PCD cloud)");
-  check_pcd(path);
+  // An empty cloud is read here: PCL 1.13 takes &points[0] of the empty vector (undefined
+  // behaviour under UBSan; found by fuzzing).
+  if (check_pcd(path) == 0) return Cloud{};
   pcl::PointCloud<pcl::PointXYZ> pc;
   pcl::PCDReader reader;
   int rc = -1;

@@ -393,6 +393,18 @@ TEST(Protocol, AMalformedTrialLogNamesTheFileAndLine) {
                                      R"("cameras":1,"detector":"vcloud2"},"round":9})");
   EXPECT_NE(stage.find("stage: line 10: "), std::string::npos) << stage;
   EXPECT_NE(stage.find("vcloud2"), std::string::npos) << stage;
+  // Found by fuzzing under UBSan: a float where an integer belongs was cast to int (undefined
+  // behaviour for 4.4e37; 1.5 was truncated to 1). Now each is an error naming the key.
+  const std::string tail =
+      R"(,"stage":{"background":"steps","cameras":1,"detector":"vcloud"},"seed":1000,)"
+      R"("objects_placed":10,"completeness":0.5})";
+  for (const char* round : {"4.4e37", "1.5", "2147483648", "-2147483649"}) {
+    const std::string e = error_at(std::string(R"({"event":"round","round":)") + round + tail);
+    EXPECT_EQ(e, (dir / "trials.jsonl").string() +
+                     ": line 10: round: expected an integer in -2147483648..2147483647")
+        << round;
+  }
+  EXPECT_EQ(error_at(R"({"event":"round","round":9)" + tail), "no error");
 }
 
 // 95 % Wilson intervals against values computed by hand from the formula

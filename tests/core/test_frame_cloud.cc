@@ -176,6 +176,15 @@ TEST(PcdIo, MalformedFilesAreErrorsNamingTheFileNotCrashes) {
             tmp +
                 "vgrasp_comp.pcd: PCD: binary_compressed: the uncompressed size 35 is not "
                 "POINTS x point size (36)");
+  // Found by fuzzing under UBSan: a header of 0 points sent PCL to &points[0] of an empty vector.
+  // An empty cloud reads as empty, whatever follows the header, and write_pcd's empty file too.
+  EXPECT_EQ(pcd_error("vgrasp_zero.pcd",
+                      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 0\n"
+                      "DATA binary\n\x01\x02\x03"),
+            "no error");
+  EXPECT_EQ(read_pcd(tmp + "vgrasp_zero.pcd").size(), 0u);
+  write_pcd(tmp + "vgrasp_written_empty.pcd", Cloud{});
+  EXPECT_EQ(read_pcd(tmp + "vgrasp_written_empty.pcd").size(), 0u);
   // And a well-formed ASCII file with an extra field still reads, every point.
   EXPECT_EQ(pcd_error("vgrasp_ok.pcd",
                       "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n"
