@@ -29,7 +29,7 @@ function(vgrasp_core_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
 endfunction()
 
-vgrasp_core_test(test_core core/test_atomic_file.cc core/test_background.cc core/test_frame_cloud.cc core/test_point_types.cc core/test_vcloud_map.cc core/test_candidates_filters.cc core/test_classifier.cc core/test_counting.cc core/test_hand_clearance.cc)
+vgrasp_core_test(test_core core/test_atomic_file.cc core/test_background.cc core/test_frame_cloud.cc core/test_point_types.cc core/test_vcloud_map.cc core/test_candidates_filters.cc core/test_classifier.cc core/test_counting.cc core/test_hand_clearance.cc core/test_pcd_pcl.cc)
 vgrasp_test(test_noise sim/test_depth_noise.cc)
 vgrasp_test(test_robot sim/test_robot_model.cc)
 vgrasp_test(test_world sim/test_world.cc)
@@ -104,3 +104,8 @@ gtest_discover_tests(test_cli_options DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${
 if(VGRASP_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The one test that includes PCL: read_pcd against PCL's writer (tests/core/test_pcd_pcl.cc).
+target_include_directories(test_core PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(test_core PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(test_core PRIVATE pcl_common pcl_io)
