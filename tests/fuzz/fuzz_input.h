@@ -1,8 +1,9 @@
 // What every fuzz target shares: a private workspace that mirrors the repository's layout (so the
 // seed inputs' relative paths resolve), the bytes written to the file a reader is given, and the
 // contract being fuzzed — a reader either succeeds or throws one vgrasp::Error whose message
-// starts with the (absolute) name of a file ("FILE: FIELD: what was expected"). Any other exception, a crash,
-// a sanitizer report, a leak or a message naming no file is a finding (libFuzzer stops on it).
+// starts with the (absolute) name of a file ("FILE: FIELD: what was expected"). Any other
+// exception, a crash, a sanitizer report, a leak or a message naming no file is a finding
+// (libFuzzer stops on it).
 #pragma once
 
 #include <unistd.h>
