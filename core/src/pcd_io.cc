@@ -177,8 +177,7 @@ PcdLayout check_pcd(const std::string& path) {
     for (std::string line; lines < points && std::getline(f, line);) {
       const auto t = tokens(line);
       if (t.empty()) continue;
-      uint64_t want = 0;
-      for (size_t i = 0; i < n; ++i) want += h.count("COUNT") ? std::stoull(h["COUNT"][i]) : 1;
+      const uint64_t want = L.tokens;  // the values of one point, counted with the fields
       if (t.size() != want)
         throw Error(path + ": PCD: data line " + std::to_string(lines + 1) + " has " +
                     std::to_string(t.size()) + " values, expected " + std::to_string(want));
