@@ -52,8 +52,16 @@ add_executable(test_protocol bench/test_protocol.cc)
 target_link_libraries(test_protocol PRIVATE GTest::gtest_main vgrasp_bench)
 target_compile_definitions(test_protocol PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
 gtest_discover_tests(test_protocol DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
+# The external detector's protocol with small Python programs (Debian's python3-numpy).
+add_executable(test_external_detector bench/test_external_detector.cc)
+target_link_libraries(test_external_detector PRIVATE GTest::gtest_main vgrasp_bench nlohmann_json::nlohmann_json)
+gtest_discover_tests(test_external_detector DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
 vgrasp_test(test_run_config sim/test_run_config.cc)
 vgrasp_test(test_experiment sim/test_experiment.cc)
+# Published object sets (issue 16); runs the command line for a round and `objects check`.
+vgrasp_test(test_user_objects sim/test_user_objects.cc)
+target_compile_definitions(test_user_objects PRIVATE VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
+add_dependencies(test_user_objects vgrasp)
 target_link_libraries(test_experiment PRIVATE nlohmann_json::nlohmann_json)
 # The kill -9 test runs the command line itself, alone (its timing is the point).
 add_executable(test_kill9 sim/test_kill9.cc)

@@ -3,6 +3,7 @@
 # grasp plan. MuJoCo is used to compile and query the model, never to step it.
 add_library(vgrasp_world_model
   src/object_pool.cc
+  src/object_import.cc
   src/scene_config.cc
   src/scene_model.cc
   src/arm_kinematics.cc

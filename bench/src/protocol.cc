@@ -30,8 +30,19 @@ Protocol protocol_from_name(const std::string& n) {
 
 const char* protocol_name(Protocol p) { return enum_name(p, kProtocolNames); }
 
+bool is_external_detector_name(const std::string& n) {
+  if (n.size() < 5 || n.size() > 40 || n.rfind("ext-", 0) != 0) return false;
+  for (char c : n)
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-')) return false;
+  return true;
+}
+
+std::string StageSpec::detector_label() const {
+  return detector == DetectorKind::External ? external : detector_name(detector);
+}
+
 std::string StageSpec::id() const {
-  return background + "-" + std::to_string(cameras) + "cam-" + detector_name(detector);
+  return background + "-" + std::to_string(cameras) + "cam-" + detector_label();
 }
 
 void ExperimentParams::validate() const {
@@ -142,7 +153,14 @@ class RoundPlay {
     const auto t0 = Clock::now();
     std::unique_ptr<GraspScorer> oracle;
     const DetectionContext ctx = context(oracle);
-    const Detection d = det_.detect(obs_.frames, be_.kinematics(), be_.joints(), rng, ctx);
+    Detection d;
+    try {
+      d = det_.detect(obs_.frames, be_.kinematics(), be_.joints(), rng, ctx);
+    } catch (const DetectorFault& e) {
+      // An external detector that timed out, replied nonsense or died: the round ends here.
+      fault("detect", trial, detection, e.what());
+      return Step::Fault;
+    }
     TimingRecord tim;
     tim.stage = stage_;
     tim.round = round_;

@@ -177,7 +177,7 @@ std::string table2_markdown(const std::vector<StageSummary>& v) {
   };
   for (const auto& s : v)
     o << "| " << s.stage.background << " | " << s.stage.cameras << " | "
-      << detector_name(s.stage.detector) << " | " << s.rounds << " | "
+      << s.stage.detector_label() << " | " << s.rounds << " | "
       << fmt("%.1f %%", 100 * s.completeness) << " | " << s.trials << " | " << s.attempts << " | "
       << s.removed << " | " << with_ci(s.success_rate(), s.removed, s.attempts) << " | "
       << with_ci(s.removed_share(), s.removed, s.placed) << " | "
@@ -194,7 +194,7 @@ std::string table2_csv(const std::vector<StageSummary>& v) {
   for (const auto& s : v) {
     const auto [slo, shi] = wilson_interval(s.removed, s.attempts);
     const auto [rlo, rhi] = wilson_interval(s.removed, s.placed);
-    o << s.stage.background << "," << s.stage.cameras << "," << detector_name(s.stage.detector)
+    o << s.stage.background << "," << s.stage.cameras << "," << s.stage.detector_label()
       << "," << s.rounds << "," << fmt("%.4f", s.completeness) << "," << s.trials << ","
       << s.attempts << "," << s.removed << "," << fmt("%.4f", s.success_rate()) << ","
       << fmt("%.4f", s.removed_share()) << "," << fmt("%.4f", s.seconds_detection) << ","

@@ -146,13 +146,27 @@ void run_tasks(const std::vector<std::pair<StageSpec, int>>& tasks, const Experi
 class ClassifierDetectors final : public DetectorSource {
  public:
   explicit ClassifierDetectors(const DetectorSetup& s)
-      : clf_(s.model_path, GraspImageParams{}.channels, s.params.perception.visibility.image_pixels,
+      : setup_(s),
+        clf_(s.model_path, GraspImageParams{}.channels, s.params.perception.visibility.image_pixels,
              s.params.perception.candidates.threads),
         scorer_(clf_, s.params.perception.gripper),
         vcloud_(DetectorKind::VCloud, s.params, scorer_),
         gpd_(DetectorKind::Gpd, s.params, scorer_),
         heuristic_(DetectorKind::GpdHeuristic, s.params, scorer_) {}
   const GraspDetector& detector(const StageSpec& st) override {
+    if (st.detector == DetectorKind::External) {
+      auto& d = external_[st.id()];
+      if (!d) {
+        const ExternalDetectorSpec* spec = nullptr;
+        for (const auto& e : setup_.externals)
+          if (e.name == st.external) spec = &e;
+        if (!spec)
+          throw Error("experiment: stage " + st.id() + " names the external detector '" +
+                      st.external + "', which no --external defines");
+        d = std::make_unique<ExternalDetector>(*spec, setup_.params, st);
+      }
+      return *d;
+    }
     switch (st.detector) {
       case DetectorKind::VCloud:
         return vcloud_;
@@ -160,11 +174,15 @@ class ClassifierDetectors final : public DetectorSource {
         return gpd_;
       case DetectorKind::GpdHeuristic:
         return heuristic_;
+      case DetectorKind::External:
+        break;
     }
     return vcloud_;
   }
 
  private:
+  DetectorSetup setup_;
+  std::map<std::string, std::unique_ptr<ExternalDetector>> external_;  // by stage id
   GraspClassifier clf_;
   ClassifierScorer scorer_;
   Detector vcloud_, gpd_, heuristic_;

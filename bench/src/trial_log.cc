@@ -49,13 +49,19 @@ Eigen::Vector3d vec(const json& j) {
 json stage_json(const StageSpec& s) {
   return {{"background", s.background},
           {"cameras", s.cameras},
-          {"detector", detector_name(s.detector)}};
+          {"detector", s.detector_label()}};
 }
 StageSpec stage_from(const json& j) {
   StageSpec s;
   s.background = j.at("background").get<std::string>();
   s.cameras = int_at(j, "cameras");
-  s.detector = detector_from_name(j.at("detector").get<std::string>());
+  const std::string d = j.at("detector").get<std::string>();
+  if (is_external_detector_name(d)) {
+    s.detector = DetectorKind::External;
+    s.external = d;
+  } else {
+    s.detector = detector_from_name(d);
+  }
   return s;
 }
 

@@ -24,7 +24,9 @@ DetectorKind detector_from_name(const std::string& n) {
   throw Error("detector: unknown name '" + n + "' (expected " + enum_names(kDetectorNames) + ")");
 }
 
-const char* detector_name(DetectorKind k) { return enum_name(k, kDetectorNames); }
+const char* detector_name(DetectorKind k) {
+  return k == DetectorKind::External ? "external" : enum_name(k, kDetectorNames);
+}
 
 void DetectorParams::validate() const {
   check_fields(*this, "detector");
@@ -35,6 +37,8 @@ void DetectorParams::validate() const {
 
 Detector::Detector(DetectorKind kind, const DetectorParams& p, const GraspScorer& scorer)
     : kind_(kind), p_(p), scorer_(scorer) {
+  if (kind == DetectorKind::External)
+    throw Error("detector: an external detector runs in its own process (external_detector.h)");
   p_.perception.apply_visibility_filters = kind == DetectorKind::VCloud;
   p_.validate();
 }

@@ -8,6 +8,7 @@
 
 #include "vgrasp/core/error.h"
 #include "vgrasp/sim/egl_context.h"
+#include "vgrasp/world_model/object_pool.h"
 
 namespace vgrasp::sim {
 
@@ -152,6 +153,10 @@ RgbImage DepthRenderer::render_rgb(const std::string& camera, int width, int hei
   // cameras; see models/mico2_kg2/README.md).
   mjvOption show = I.opt;
   show.geomgroup[3] = 1;
+  // Published objects: their visual meshes instead of the convex pieces the depth cameras see
+  // (world_model/object_pool.h).
+  show.geomgroup[world_model::kDepthOnlyGroup] = 0;
+  show.geomgroup[world_model::kPictureOnlyGroup] = 1;
   mjv_updateScene(m, d, &show, nullptr, &cam, mjCAT_ALL, &I.scn);
   I.scn.flags[mjRND_SHADOW] = 1;
   I.scn.flags[mjRND_SEGMENT] = 0;

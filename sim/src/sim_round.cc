@@ -93,7 +93,9 @@ SimRoundSource::~SimRoundSource() = default;
 
 std::unique_ptr<bench::Round> SimRoundSource::make(const bench::StageSpec& stage, uint64_t seed) {
   if (!egl_) egl_ = std::make_unique<EglContext>();
-  SceneConfig cfg = load_scene(scene_file(o_.scenes_dir, stage.background));
+  const auto given = o_.scene_files.find(stage.background);
+  SceneConfig cfg = load_scene(
+      given != o_.scene_files.end() ? given->second : scene_file(o_.scenes_dir, stage.background));
   use_cameras(cfg, stage.cameras);
   if (!o_.noise) cfg.noise.enabled = false;
   return std::make_unique<SimRound>(cfg, seed, o_, *egl_);

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <optional>
 
 #include "command.h"
 #include "vgrasp/bench/experiment.h"
@@ -40,7 +42,15 @@ void write_tables(const std::string& out) {
 struct Stages {
   std::vector<std::string> backgrounds{"steps"}, detectors{"vcloud", "gpd"};
   std::vector<int> cameras{1};
+  // Backgrounds given as files (--scene, or a path in --backgrounds): the scene's name -> file.
+  // A stage is named by the scene's `name`, so its rounds stay under OUT/rounds.
+  std::map<std::string, std::string> files;
 };
+
+// A background as a shipped name ("steps") or a scene file anywhere ("my/scene.yaml").
+bool is_scene_file(const std::string& b) {
+  return b.find('/') != std::string::npos || fs::path(b).extension() == ".yaml";
+}
 
 Stages stage_lists(const Options& o) {
   Stages s;
@@ -50,7 +60,25 @@ Stages stage_lists(const Options& o) {
     s.detectors = {"vcloud", "gpd"};
   }
   if (const auto v = o.list("--backgrounds")) s.backgrounds = *v;
-  if (const auto v = o.list("--detectors")) s.detectors = *v;
+  if (const auto v = o.list("--scene")) {
+    if (!o.list("--backgrounds")) s.backgrounds.clear();
+    s.backgrounds.insert(s.backgrounds.end(), v->begin(), v->end());
+  }
+  for (auto& b : s.backgrounds) {
+    if (!is_scene_file(b)) continue;
+    const std::string file = fs::absolute(b).lexically_normal().string();
+    const std::string name = world_model::load_scene(file).name;
+    const auto [it, fresh] = s.files.emplace(name, file);
+    if (!fresh && it->second != file)
+      throw Error("--scene: " + it->second + " and " + file + " are both named '" + name +
+                  "' (a stage is named by its scene's name: rename one)");
+    b = name;
+  }
+  if (const auto v = o.list("--detectors")) {
+    s.detectors = *v;
+  } else if (const auto e = o.text("--external")) {
+    s.detectors = {bench::parse_external_detector(*e).name};
+  }
   if (const auto v = o.numbers("--cameras")) {
     s.cameras.clear();
     for (double n : *v) {
@@ -129,18 +157,27 @@ int run(const Options& o) {
   if (hardware)
     throw Error("--backend hardware: this build has no ROS1 support (run tools/setup.sh, rebuild)");
 #endif
+  std::optional<bench::ExternalDetectorSpec> external;
+  if (const auto e = o.text("--external")) {
+    external = bench::parse_external_detector(*e);
+    external->reply_timeout = o.number("--external-timeout", 0.001, 3600).value_or(60.0);
+  }
   std::vector<bench::StageSpec> stages;
   bench::Manifest manifest;
+  auto scene_of = [&](const std::string& b) {
+    const auto it = lists.files.find(b);
+    return it != lists.files.end() ? it->second : sim::scene_file(kScenes, b);
+  };
   for (const auto& b : lists.backgrounds) {
     // The scene as it is now: its file, its rig and its pool (a changed one is another
     // experiment; world_model/scene_config.h).
     {
-      const world_model::SceneConfig sc = world_model::load_scene(sim::scene_file(kScenes, b));
+      const world_model::SceneConfig sc = world_model::load_scene(scene_of(b));
       manifest.emplace_back("scene." + b, file_hash(sc.file) + " robot " +
                                               file_hash(sc.robot_file) + " pool " +
                                               file_hash(sc.pool_file));
     }
-    world_model::SceneConfig cfg = world_model::load_scene(sim::scene_file(kScenes, b));
+    world_model::SceneConfig cfg = world_model::load_scene(scene_of(b));
 #ifdef VGRASP_HAVE_ROS
     if (hw) cfg = world_model::load_scene(hw->scene);
 #endif
@@ -148,7 +185,20 @@ int run(const Options& o) {
       if (c > static_cast<int>(cfg.cameras.size()))
         throw Error("--cameras: background '" + b + "' has " + std::to_string(cfg.cameras.size()) +
                     " camera(s), not " + std::to_string(c));
-      for (const auto& d : lists.detectors) stages.push_back({b, c, detector_from_name(d)});
+      for (const auto& d : lists.detectors) {
+        bench::StageSpec st;
+        st.background = b;
+        st.cameras = c;
+        if (bench::is_external_detector_name(d)) {
+          if (!external || external->name != d)
+            throw Error("--detectors: '" + d + "' is not defined (--external " + d + "=COMMAND)");
+          st.detector = DetectorKind::External;
+          st.external = d;
+        } else {
+          st.detector = detector_from_name(d);
+        }
+        stages.push_back(st);
+      }
     }
     // The drop box must be reachable: IK of the release pose over it, before any trial.
     const world_model::ObjectPool pool = world_model::load_pool(cfg.pool_file);
@@ -156,16 +206,23 @@ int run(const Options& o) {
     so.num_objects = 0;
     const world_model::SceneModel scene(cfg, pool, p.first_seed, so);
     if (!world_model::drop_pose_reachable(scene, GripperGeometry{}, rc.execution))
-      throw input_error(sim::scene_file(kScenes, b), "box.center",
+      throw input_error(scene_of(b), "box.center",
                         "the arm cannot reach over the drop box from its base");
   }
   bench::DetectorSetup ds;
   ds.model_path = o.text("--model").value_or(
       (fs::path(VGRASP_SOURCE_DIR) / "models/classifier/lenet_15ch.onnx").string());
   ds.params = rc.detector;
+  if (external) {
+    ds.externals.push_back(*external);
+    // The command is the detector: another command is another experiment. (The program it runs
+    // is the user's to keep fixed; its name is in the command.)
+    manifest.emplace_back("external." + external->name, external->command);
+  }
   std::string out = o.text("--out").value_or("results/experiment");
   sim::SimRoundOptions so;
   so.scenes_dir = kScenes;
+  so.scene_files = lists.files;
   so.noise = !o.flag("--no-noise");
   so.completeness_height = o.number("--completeness-height", 0.01, 1.0).value_or(0.1);
   so.diagnose = o.flag("--diagnose");
@@ -236,9 +293,17 @@ const Command& experiment_command() {
       "the paper's clearing experiments (§4.2-4.3): stages of background x cameras x\n"
       "detector, rounds of trials executed by the simulated arm; writes the trial log and\n"
       "Table 2 (Markdown, CSV) and prints the table",
-      {{"--backgrounds", "L", "steps,pillars,tabletop (default steps)"},
+      {{"--backgrounds", "L",
+        "steps,pillars,tabletop or scene files (default steps); a stage is named by\n"
+        "its scene's name"},
+       {"--scene", "FILES", "scene files anywhere (comma-separated), run as backgrounds"},
        {"--cameras", "L", "1,2 (default 1)"},
-       {"--detectors", "L", "vcloud,gpd,gpd-heuristic (default vcloud,gpd)"},
+       {"--detectors", "L", "vcloud,gpd,gpd-heuristic,ext-NAME (default vcloud,gpd)"},
+       {"--external", "NAME=COMMAND",
+        "a detector outside vgrasp (docs/external_detector.md): COMMAND is started once per\n"
+        "stage and answers each observation with ranked grasps; NAME starts with 'ext-' and\n"
+        "is listed in --detectors (default: the only detector when --detectors is not given)"},
+       {"--external-timeout", "S", "seconds the external detector may take per reply (default 60)"},
        {"--full", nullptr,
         "the paper's 12 stages: all backgrounds x 1,2 cameras x vcloud,gpd, 10 rounds"},
        {"--rounds", "K", "rounds per stage (paper: 10) (default 2; 10 with --full)"},

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <vector>
 
 #include "command.h"
 #include "vgrasp/core/error.h"
@@ -28,7 +29,8 @@ std::vector<const Command*> commands() {
           &training_data_command(),
           &calibrate_command(),
           &board_command(),
-          &scenes_command()};
+          &scenes_command(),
+          &objects_command()};
 }
 
 std::string indent(const std::string& text, const std::string& pad) {
@@ -75,6 +77,14 @@ int main(int argc, char** argv) {
       std::cout << overview();
       return 0;
     }
+    // `objects check POOL` reads as `objects --pool POOL`.
+    std::vector<char*> args(argv, argv + argc);
+    std::string pool_opt = "--pool";
+    if (name == "objects" && argc >= 3 && std::string(argv[2]) == "check") {
+      if (argc < 4) throw Error("objects check: expected a pool file or folder");
+      args[2] = pool_opt.data();
+    }
+    argv = args.data();
     for (const Command* c : commands()) {
       if (name != c->name) continue;
       for (int i = 2; i < argc; ++i)

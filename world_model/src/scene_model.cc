@@ -75,6 +75,72 @@ const char* type_name(Primitive::Type t) {
   return "box";
 }
 
+std::string mesh_asset(const std::string& name, const MeshData& m) {
+  std::string x = "    <mesh name=\"" + name + "\" vertex=\"";
+  char b[24];
+  for (size_t i = 0; i < m.vertices.size(); ++i) {
+    std::snprintf(b, sizeof b, i ? " %.7g" : "%.7g", static_cast<double>(m.vertices[i]));
+    x += b;
+  }
+  x += "\" face=\"";
+  for (size_t i = 0; i < m.faces.size(); ++i) x += (i ? " " : "") + std::to_string(m.faces[i]);
+  return x + "\"/>\n";
+}
+
+double geom_volume(const ObjectGeom& g, const ImportedObject& io) {
+  const auto& z = g.size;
+  switch (g.type) {
+    case ObjectGeom::Type::Box:
+      return 8.0 * z.x() * z.y() * z.z();
+    case ObjectGeom::Type::Sphere:
+      return 4.0 / 3.0 * M_PI * z.x() * z.x() * z.x();
+    case ObjectGeom::Type::Cylinder:
+      return M_PI * z.x() * z.x() * 2.0 * z.y();
+    case ObjectGeom::Type::Capsule:
+      return M_PI * z.x() * z.x() * 2.0 * z.y() + 4.0 / 3.0 * M_PI * z.x() * z.x() * z.x();
+    case ObjectGeom::Type::Ellipsoid:
+      return 4.0 / 3.0 * M_PI * z.x() * z.y() * z.z();
+    case ObjectGeom::Type::Mesh:
+      return mesh_volume(io.meshes[static_cast<size_t>(g.mesh)]);
+  }
+  return 0.0;
+}
+
+// An imported (published) object's geoms under vgrasp's names "<object>/<k>": the collision geoms
+// carry the object's mass (one density, so they share it by volume) and its contact settings;
+// the visual geoms carry no mass and are drawn in pictures only (object_pool.h's groups).
+std::string imported_geoms_xml(const ObjectSpec& o, const std::string& common,
+                               std::string& assets) {
+  using namespace mjcf;
+  const ImportedObject& io = o.imported;
+  for (size_t k = 0; k < io.meshes.size(); ++k)
+    assets += mesh_asset(o.name + "/mesh" + std::to_string(k), io.meshes[k]);
+  double vol = 0;
+  for (const auto& g : io.geoms)
+    if (g.collision) vol += geom_volume(g, io);
+  const bool has_visual = io.visual_geoms() > 0;
+  std::string s;
+  for (size_t k = 0; k < io.geoms.size(); ++k) {
+    const ObjectGeom& g = io.geoms[k];
+    static const char* kTypes[] = {"box", "sphere", "cylinder", "capsule", "ellipsoid", "mesh"};
+    s += "      <geom name=\"" + o.name + "/" + std::to_string(k) + "\" type=\"" +
+         kTypes[static_cast<int>(g.type)] + "\" " + pose_attrs(g.T_obj_geom);
+    if (g.type == ObjectGeom::Type::Mesh)
+      s += " mesh=\"" + o.name + "/mesh" + std::to_string(g.mesh) + "\"";
+    else
+      s += " size=\"" + vec(g.size) + "\"";
+    if (g.collision) {
+      s += " density=\"" + num(o.mass / vol) + "\" group=\"" +
+           std::to_string(has_visual ? kDepthOnlyGroup : 0) + "\"" + common + "/>\n";
+    } else {
+      s += " mass=\"0\" contype=\"0\" conaffinity=\"0\" group=\"" +
+           std::to_string(kPictureOnlyGroup) + "\" rgba=\"" + num(g.rgba[0]) + " " +
+           num(g.rgba[1]) + " " + num(g.rgba[2]) + " " + num(g.rgba[3]) + "\"/>\n";
+    }
+  }
+  return s;
+}
+
 // A pool object as an MJCF body below <worldbody> (and its mesh asset, appended to `assets`).
 std::string object_xml(const ObjectSpec& o, std::string& assets) {
   using namespace mjcf;
@@ -106,6 +172,8 @@ std::string object_xml(const ObjectSpec& o, std::string& assets) {
            type_name(p.type) + "\" size=\"" + size + "\" " + pose_attrs(p.T_obj_part) +
            " density=\"" + num(density) + "\"" + geom_common + "/>\n";
     }
+  } else if (o.kind() == ObjectSpec::Kind::Mjcf) {
+    s += imported_geoms_xml(o, geom_common, assets);
   } else {
     std::ostringstream v, f;
     for (size_t i = 0; i < o.mesh.vertices.size(); ++i) v << (i ? " " : "") << o.mesh.vertices[i];
@@ -214,8 +282,10 @@ std::vector<int> draw_objects(const SceneConfig& cfg, const ObjectPool& pool, ui
   const int n = opt.num_objects >= 0 ? opt.num_objects : cfg.objects_per_round;
   if (n > static_cast<int>(pool.objects.size()))
     throw input_error(pool.file, "objects",
-                      "pool has " + std::to_string(pool.objects.size()) +
-                          " objects; the scene asks for " + std::to_string(n));
+                      "the pool has " + std::to_string(pool.objects.size()) +
+                          " objects; a round draws " + std::to_string(n) +
+                          " without repeats (set objects_per_round in " + cfg.file +
+                          " to at most " + std::to_string(pool.objects.size()) + ")");
   std::vector<int> idx(pool.objects.size());
   for (size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<int>(i);
   Rng sel(seed, kSelection);
@@ -248,17 +318,10 @@ struct SceneModel::Impl {
       maxw = std::max(maxw, c.width);
       maxh = std::max(maxh, c.height);
     }
-    std::string assets, bodies, includes;
+    std::string assets, bodies;
     for (int idx : chosen) {
       const ObjectSpec& o = pool->objects[idx];
-      if (o.kind() == ObjectSpec::Kind::Mjcf) {
-        // User files are copied beside the scene (their assets must be inline or absolute; see
-        // models/objects/README.md).
-        const std::string copy = "object_" + o.name + ".xml";
-        copy_include(o.mjcf_file, dir, copy, false);
-        includes += "  <include file=\"" + copy + "\"/>\n";
-      } else
-        bodies += object_xml(o, assets);
+      bodies += object_xml(o, assets);
     }
     copy_include(cfg.field_file, dir, "field.xml", false);
     std::ostringstream x;
@@ -278,7 +341,7 @@ struct SceneModel::Impl {
       << "  <asset>\n"
       << assets << opt.extra_assets << "  </asset>\n"
       << "  <include file=\"robot.xml\"/>\n"
-      << includes << "  <include file=\"field.xml\"/>\n"
+      << "  <include file=\"field.xml\"/>\n"
       << "  <worldbody>\n";
     for (size_t i = 0; i < blocks.size(); ++i)
       x << "    <geom name=\"block_" << i << "\" type=\"box\" size=\"" << vec(blocks[i].half)

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "vgrasp/bench/external_detector.h"
 #include "vgrasp/bench/protocol.h"
 #include "vgrasp/core/detector.h"
 
@@ -22,10 +23,12 @@ class DetectorSource {
 };
 using DetectorSourceFactory = std::function<std::unique_ptr<DetectorSource>()>;
 
-// The real detectors (detector.h) sharing one ONNX classifier.
+// The real detectors (detector.h) sharing one ONNX classifier, and the external ones
+// (external_detector.h), one process per stage that names it, started at its first detection.
 struct DetectorSetup {
   DetectorParams params;
   std::string model_path;  // ONNX classifier (classifier.h)
+  std::vector<ExternalDetectorSpec> externals;
 };
 DetectorSourceFactory classifier_detectors(const DetectorSetup& setup);
 

@@ -21,8 +21,14 @@ struct StageSpec {
   std::string background;  // scene name: steps, pillars, tabletop
   int cameras = 1;
   DetectorKind detector = DetectorKind::VCloud;
-  std::string id() const;  // "steps-1cam-vcloud"
+  std::string external = {};  // DetectorKind::External: the detector's name (experiment --external)
+  std::string detector_label() const;  // "vcloud", or the external detector's name
+  std::string id() const;              // "steps-1cam-vcloud"
 };
+
+// An external detector's name (experiment --external NAME=COMMAND): 1-40 of [a-z0-9_-], starting
+// with "ext-" so that a log's detector field is never ambiguous: "ext-mine".
+bool is_external_detector_name(const std::string& name);
 
 enum class TrialEvent { Round, NoGrasp, PlanningFailure, Attempt, Fault };
 const char* trial_event_name(TrialEvent e);  // "round", "no grasp", "planning failure", ...
@@ -61,7 +67,7 @@ struct TrialRecord {
   bool success = false;  // Attempt
   int objects_in_field = 0;
   bool trial_over = true;
-  std::string phase;  // Fault: "observe" or "execute"
+  std::string phase;  // Fault: "observe", "detect" (an external detector) or "execute"
   // Keys a log written before they existed lacks (scorer, poses, after_keypoints, scored): read
   // as their defaults, and left out again when such a record is written, so old logs round-trip.
   std::vector<std::string> absent;

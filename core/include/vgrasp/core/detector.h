@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "vgrasp/core/cost_function.h"
+#include "vgrasp/core/error.h"
 #include "vgrasp/core/grasp_motion.h"
 #include "vgrasp/core/grasp_scorer.h"
 #include "vgrasp/core/kinematics.h"
@@ -22,9 +23,18 @@ namespace vgrasp {
 
 class BackgroundModel;
 
-enum class DetectorKind { VCloud, Gpd, GpdHeuristic };
-DetectorKind detector_from_name(const std::string& name);  // throws, listing the names
-const char* detector_name(DetectorKind k);
+// External: a detector outside vgrasp (bench/external_detector.h), known by the name its stage
+// gives it; never constructed as a Detector.
+enum class DetectorKind { VCloud, Gpd, GpdHeuristic, External };
+DetectorKind detector_from_name(const std::string& name);  // the three built-in; throws
+const char* detector_name(DetectorKind k);                 // "external" for External
+
+// A detector that could not answer (an external process that timed out, replied nonsense or
+// died): the experiment records it as a fault of the round, phase "detect", and goes on.
+class DetectorFault : public Error {
+ public:
+  using Error::Error;
+};
 
 struct DetectorParams {
   PerceptionParams perception;  // apply_visibility_filters is set from the kind

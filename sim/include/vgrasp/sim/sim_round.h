@@ -3,6 +3,7 @@
 // objects still in the field and eq. 3's completeness come from simulation ground truth.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 
@@ -14,7 +15,9 @@
 namespace vgrasp::sim {
 
 struct SimRoundOptions {
-  std::string scenes_dir;            // where <background>.yaml lives
+  std::string scenes_dir;  // where <background>.yaml lives
+  // Backgrounds given as scene files (experiment --scene): name -> file, looked up first.
+  std::map<std::string, std::string> scene_files;
   bool noise = true;                 // false: ideal depth
   double completeness_height = 0.1;  // m, top of the field volume of eq. 3
   ExecutionParams execution;
