@@ -19,7 +19,6 @@
 
 #include "vgrasp/core/cloud.h"
 #include "vgrasp/core/error.h"
-#include "vgrasp/core/grasp_motion.h"
 #include "vgrasp/core/timing.h"
 
 namespace fs = std::filesystem;
@@ -387,28 +386,9 @@ Detection ExternalDetector::detect(const std::vector<Frame>& frames, const Kinem
     st.seconds_total = seconds_since(t0);
     return out;
   }
-  // Step VII as the built-in detectors test it (detector.cc): fingertips above the table, then
-  // the reach of grasp, approach and lift; the first feasible grasp in the detector's order.
+  // Step VII as the built-in detectors test it, in the detector's order.
   const auto ts = Clock::now();
-  for (const auto& c : cands) {
-    bool low = false;
-    for (double side : {-0.5, 0.5})
-      low |= (c.T_world_hand * Eigen::Vector3d(g.depth, side * g.max_aperture, 0)).z() <
-             I.p.min_tip_height;
-    if (low) continue;
-    const GraspReach reach =
-        reach_grasp(kin, c.T_world_hand, current, I.p.motion, I.p.joint_limit_margin);
-    if (!reach.grasp) continue;
-    ++st.reachable;
-    if (!out.best) {
-      SelectedGrasp s;
-      s.candidate = c;
-      s.candidate.T_world_hand = reach.grasp->ik.T_world_hand;
-      s.q = reach.grasp->ik.q;
-      s.value = c.score;
-      out.best = s;
-    }
-  }
+  out.best = first_feasible(cands, kin, current, I.p, &st.reachable);
   st.seconds_selection = seconds_since(ts);
   st.lost_at = out.best ? "" : "reachability";
   st.seconds_total = seconds_since(t0);

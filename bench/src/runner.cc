@@ -157,12 +157,17 @@ class ClassifierDetectors final : public DetectorSource {
     if (st.detector == DetectorKind::External) {
       auto& d = external_[st.id()];
       if (!d) {
+        if (const auto it = setup_.registered.find(st.external); it != setup_.registered.end()) {
+          d = it->second(setup_.params, scorer_);
+          return *d;
+        }
         const ExternalDetectorSpec* spec = nullptr;
         for (const auto& e : setup_.externals)
           if (e.name == st.external) spec = &e;
         if (!spec)
-          throw Error("experiment: stage " + st.id() + " names the external detector '" +
-                      st.external + "', which no --external defines");
+          throw Error("experiment: stage " + st.id() + " names the detector '" + st.external +
+                      "', which neither --external defines nor tools/cli/user_detectors.cc "
+                      "registers");
         d = std::make_unique<ExternalDetector>(*spec, setup_.params, st);
       }
       return *d;
@@ -182,10 +187,11 @@ class ClassifierDetectors final : public DetectorSource {
 
  private:
   DetectorSetup setup_;
-  std::map<std::string, std::unique_ptr<ExternalDetector>> external_;  // by stage id
   GraspClassifier clf_;
   ClassifierScorer scorer_;
   Detector vcloud_, gpd_, heuristic_;
+  // By stage id; last, so they go before the scorer they may hold.
+  std::map<std::string, std::unique_ptr<GraspDetector>> external_;
 };
 
 }  // namespace

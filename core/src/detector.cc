@@ -45,6 +45,19 @@ Detector::Detector(DetectorKind kind, const DetectorParams& p, const GraspScorer
 
 namespace {
 
+// Step VII's feasibility of one grasp (Selection::feasible).
+std::optional<GraspIk> feasible_grasp(const GraspCandidate& c, const Kinematics& kin,
+                                      const JointVector& current, const DetectorParams& p) {
+  const GripperGeometry& g = p.perception.gripper;
+  for (double side : {-0.5, 0.5}) {
+    const Eigen::Vector3d tip = c.T_world_hand * Eigen::Vector3d(g.depth, side * g.max_aperture, 0);
+    if (tip.z() < p.min_tip_height) return std::nullopt;
+  }
+  GraspReach r = reach_grasp(kin, c.T_world_hand, current, p.motion, p.joint_limit_margin);
+  if (!r.grasp) return std::nullopt;
+  return std::optional<GraspIk>(r.grasp->ik);
+}
+
 // Steps VI and VII of one detection, on the candidates steps I-V left (paper §2.1, Fig. 3): the
 // scorer, the feasibility test, the detector's ranking and the choice, with the counts and
 // timings of each.
@@ -151,14 +164,7 @@ class Selection {
   // joint limits. The executor comes in along the approach from the pre-grasp pose and lifts
   // straight up after closing (grasp_motion.h): the detector asks what the planner will ask.
   std::optional<GraspIk> feasible(const GraspCandidate& c) const {
-    for (double side : {-0.5, 0.5}) {
-      const Eigen::Vector3d tip =
-          c.T_world_hand * Eigen::Vector3d(g_.depth, side * g_.max_aperture, 0);
-      if (tip.z() < p_.min_tip_height) return std::nullopt;
-    }
-    GraspReach r = reach_grasp(kin_, c.T_world_hand, current_, p_.motion, p_.joint_limit_margin);
-    if (!r.grasp) return std::nullopt;
-    return std::optional<GraspIk>(r.grasp->ik);
+    return feasible_grasp(c, kin_, current_, p_);
   }
 
   // feasible() of every candidate, in order; on the pipeline's threads when the kinematics allow
@@ -329,6 +335,29 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
   if (scorer.max_positives() > 0) return sel.costly_scorer_first();
   if (p_.reachability_first && kind_ != DetectorKind::Gpd) return sel.reachability_first();
   return sel.paper_order();
+}
+
+std::optional<SelectedGrasp> first_feasible(const std::vector<GraspCandidate>& ranked,
+                                            const Kinematics& kin, const JointVector& current,
+                                            const DetectorParams& p, int* feasible) {
+  std::optional<SelectedGrasp> best;
+  int n = 0;
+  for (const auto& c : ranked) {
+    const auto ik = feasible_grasp(c, kin, current, p);
+    if (!ik) continue;
+    ++n;
+    if (!best) {
+      SelectedGrasp s;
+      s.candidate = c;
+      s.candidate.T_world_hand = ik->T_world_hand;
+      s.q = ik->q;
+      s.value = c.score;
+      best = s;
+    }
+    if (!feasible) break;
+  }
+  if (feasible) *feasible = n;
+  return best;
 }
 
 }  // namespace vgrasp

@@ -278,6 +278,23 @@ TEST(ExternalDetectorExperiment, TheExampleDetectorsGraspsAreExecutedAndScored) 
   EXPECT_GE(attempts, 1);
   EXPECT_NE(test::read_text(dir / "out/table2.md").find("| tabletop | 1 | ext-topdown |"),
             std::string::npos);
+  // The same baseline compiled in (examples/topdown_detector.h, registered by name): the two
+  // routes give the same trials — the bench treats an external detector's grasps as its own.
+  const std::string cpp = std::string(VGRASP_BINARY) +
+                          " experiment --detectors ext-cpp-topdown --backgrounds tabletop "
+                          "--rounds 1 --trials 4 --out " +
+                          (dir / "cpp").string() + " > " + (dir / "cpp.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(cpp.c_str()), 0) << test::read_text(dir / "cpp.txt");
+  const auto compiled = bench::read_trial_log((dir / "cpp/trials.jsonl").string());
+  ASSERT_EQ(compiled.size(), records.size());
+  for (size_t i = 0; i < records.size(); ++i) {
+    EXPECT_EQ(compiled[i].event, records[i].event) << i;
+    EXPECT_EQ(compiled[i].outcome, records[i].outcome) << i;
+    EXPECT_EQ(compiled[i].candidates, records[i].candidates) << i;
+    EXPECT_EQ(compiled[i].reachable, records[i].reachable) << i;
+    if (compiled[i].grasp && records[i].grasp)
+      EXPECT_LT((compiled[i].grasp->position - records[i].grasp->position).norm(), 1e-4) << i;
+  }
   // Another command is another detector: the folder refuses it.
   const std::string other = std::string(VGRASP_BINARY) +
                             " experiment --external 'ext-topdown=" + "/usr/bin/python3 -O " +

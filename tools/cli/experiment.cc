@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "command.h"
+#include "user_detectors.h"
 #include "vgrasp/bench/experiment.h"
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/error.h"
@@ -157,8 +158,12 @@ int run(const Options& o) {
   if (hardware)
     throw Error("--backend hardware: this build has no ROS1 support (run tools/setup.sh, rebuild)");
 #endif
+  const auto registered = user_detectors();
   std::optional<bench::ExternalDetectorSpec> external;
   if (const auto e = o.text("--external")) {
+    if (registered.count(bench::parse_external_detector(*e).name))
+      throw Error("--external: '" + bench::parse_external_detector(*e).name +
+                  "' is the name of a registered detector (tools/cli/user_detectors.cc)");
     external = bench::parse_external_detector(*e);
     external->reply_timeout = o.number("--external-timeout", 0.001, 3600).value_or(60.0);
   }
@@ -190,8 +195,9 @@ int run(const Options& o) {
         st.background = b;
         st.cameras = c;
         if (bench::is_external_detector_name(d)) {
-          if (!external || external->name != d)
-            throw Error("--detectors: '" + d + "' is not defined (--external " + d + "=COMMAND)");
+          if ((!external || external->name != d) && !registered.count(d))
+            throw Error("--detectors: '" + d + "' is neither registered (tools/cli/" +
+                        "user_detectors.cc) nor defined (--external " + d + "=COMMAND)");
           st.detector = DetectorKind::External;
           st.external = d;
         } else {
@@ -213,6 +219,7 @@ int run(const Options& o) {
   ds.model_path = o.text("--model").value_or(
       (fs::path(VGRASP_SOURCE_DIR) / "models/classifier/lenet_15ch.onnx").string());
   ds.params = rc.detector;
+  ds.registered = registered;
   if (external) {
     ds.externals.push_back(*external);
     // The command is the detector: another command is another experiment. (The program it runs
@@ -298,7 +305,9 @@ const Command& experiment_command() {
         "its scene's name"},
        {"--scene", "FILES", "scene files anywhere (comma-separated), run as backgrounds"},
        {"--cameras", "L", "1,2 (default 1)"},
-       {"--detectors", "L", "vcloud,gpd,gpd-heuristic,ext-NAME (default vcloud,gpd)"},
+       {"--detectors", "L",
+        "vcloud,gpd,gpd-heuristic, ext-cpp-topdown (a registered example, examples/),\n"
+        "or an --external detector's ext-NAME (default vcloud,gpd)"},
        {"--external", "NAME=COMMAND",
         "a detector outside vgrasp (docs/external_detector.md): COMMAND is started once per\n"
         "stage and answers each observation with ranked grasps; NAME starts with 'ext-' and\n"

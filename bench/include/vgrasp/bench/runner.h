@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,12 +24,20 @@ class DetectorSource {
 };
 using DetectorSourceFactory = std::function<std::unique_ptr<DetectorSource>()>;
 
-// The real detectors (detector.h) sharing one ONNX classifier, and the external ones
-// (external_detector.h), one process per stage that names it, started at its first detection.
+// A detector of the user's own compiled into vgrasp (README "Your own detector"; registered by
+// name in tools/cli/user_detectors.cc): made once per stage in each worker process from the
+// experiment's detector parameters and the shipped classifier (step VI's scorer).
+using DetectorFactory =
+    std::function<std::unique_ptr<GraspDetector>(const DetectorParams&, const GraspScorer&)>;
+
+// The real detectors (detector.h) sharing one ONNX classifier, the registered ones, and the
+// external ones (external_detector.h): one process per stage, started at its first detection.
+// Registered and external detectors are named "ext-..." (is_external_detector_name).
 struct DetectorSetup {
   DetectorParams params;
   std::string model_path;  // ONNX classifier (classifier.h)
   std::vector<ExternalDetectorSpec> externals;
+  std::map<std::string, DetectorFactory> registered;
 };
 DetectorSourceFactory classifier_detectors(const DetectorSetup& setup);
 

@@ -129,4 +129,12 @@ class Detector final : public GraspDetector {
   const GraspScorer& scorer_;
 };
 
+// Step VII for grasps another method ranked (external and registered detectors): the first in
+// `ranked` whose fingertips stay above the table and whose grasp, approach and lift the arm
+// reaches away from its joint limits — the built-in detectors' test — with value = its score.
+// `feasible`, when given, receives how many of them pass (all are then tested).
+std::optional<SelectedGrasp> first_feasible(const std::vector<GraspCandidate>& ranked,
+                                            const Kinematics& kin, const JointVector& current,
+                                            const DetectorParams& p, int* feasible = nullptr);
+
 }  // namespace vgrasp
