@@ -192,6 +192,14 @@ TEST_F(PublishedObjects, AnExperimentRunsARoundOnThemFromASceneFileAnywhere) {
   int trials = 0;
   for (const auto& r : records) trials += r.event != bench::TrialEvent::Round && r.trial_over;
   EXPECT_GE(trials, 1);
+  // An edited model of the set is another experiment: the folder refuses it, naming the scene.
+  std::ofstream(dir_ / "set/box_a/meshes/collision_1.obj")
+      << box_obj({0.02, 0.015, 0.015}, {0, 0, 0.0125});
+  const std::string again =
+      cmd.substr(0, cmd.find(" > ")) + " > " + (dir_ / "again.txt").string() + " 2>&1";
+  EXPECT_NE(std::system(again.c_str()), 0);
+  EXPECT_NE(test::read_text(dir_ / "again.txt").find("scene.published"), std::string::npos)
+      << test::read_text(dir_ / "again.txt");
   // Every output is under --out (round files named by the scene's name).
   EXPECT_TRUE(fs::exists(out / "rounds" / "published-1cam-vcloud_r0.jsonl"));
   for (const auto& e : fs::directory_iterator(dir_))

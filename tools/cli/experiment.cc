@@ -178,9 +178,9 @@ int run(const Options& o) {
     // experiment; world_model/scene_config.h).
     {
       const world_model::SceneConfig sc = world_model::load_scene(scene_of(b));
-      manifest.emplace_back("scene." + b, file_hash(sc.file) + " robot " +
-                                              file_hash(sc.robot_file) + " pool " +
-                                              file_hash(sc.pool_file));
+      manifest.emplace_back(
+          "scene." + b, file_hash(sc.file) + " robot " + file_hash(sc.robot_file) + " pool " +
+                            world_model::pool_fingerprint(world_model::load_pool(sc.pool_file)));
     }
     world_model::SceneConfig cfg = world_model::load_scene(scene_of(b));
 #ifdef VGRASP_HAVE_ROS

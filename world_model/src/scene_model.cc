@@ -11,6 +11,7 @@
 
 #include "mjcf_text.h"
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/file_hash.h"
 #include "vgrasp/core/random.h"
 
 namespace fs = std::filesystem;
@@ -487,6 +488,20 @@ int SceneModel::camera_id(const std::string& name) const {
   const int id = mj_name2id(impl_->m.get(), mjOBJ_CAMERA, name.c_str());
   if (id < 0) throw input_error(impl_->cfg.file, "cameras", "no camera named '" + name + "'");
   return id;
+}
+
+std::string pool_fingerprint(const ObjectPool& pool) {
+  bool primitives = !std::filesystem::is_directory(pool.file);
+  std::string text;
+  for (const auto& o : pool.objects) {
+    primitives = primitives && o.kind() == ObjectSpec::Kind::Primitives;
+    std::string assets;
+    text += object_xml(o, assets);
+    text += assets;
+  }
+  if (primitives) return file_hash(pool.file);
+  return (std::filesystem::is_directory(pool.file) ? "folder" : file_hash(pool.file)) +
+         " objects " + text_hash(text);
 }
 
 bool object_in_box(const SceneModel& scene, const PlacedObject& o) {

@@ -8,5 +8,7 @@ namespace vgrasp {
 
 // Throws vgrasp::Error naming the file if it cannot be read.
 std::string file_hash(const std::string& path);
+// The same hash of a text in memory.
+std::string text_hash(const std::string& text);
 
 }  // namespace vgrasp

@@ -93,4 +93,10 @@ class SceneModel {
 // True when the object rests inside the drop box's inner volume.
 bool object_in_box(const SceneModel& scene, const PlacedObject& o);
 
+// What an experiment's manifest says of a pool: the pool file's hash for a file of primitive
+// objects (as before issue 16); otherwise also a hash of every object as the scenes will hold it
+// (its MJCF text with meshes, masses and contact settings), so an edited model.xml or mesh of a
+// published set is another experiment, and a folder given as the pool has a hash at all.
+std::string pool_fingerprint(const ObjectPool& pool);
+
 }  // namespace vgrasp::world_model
