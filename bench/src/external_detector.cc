@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -322,7 +323,19 @@ ExternalDetector::ExternalDetector(const ExternalDetectorSpec& spec, const Detec
   impl_->spec = spec;
   impl_->p = p;
   impl_->stage = stage;
-  std::string tmpl = (fs::temp_directory_path() / "vgrasp-external-XXXXXX").string();
+  // The folders of runs that were killed (kill -9 runs no destructor): named by their pid, removed
+  // once that process is gone.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(fs::temp_directory_path(), ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("vgrasp-external-", 0) != 0) continue;
+    const long pid = std::strtol(n.c_str() + 16, nullptr, 10);
+    if (pid > 0 && kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
+      fs::remove_all(e.path(), ec);
+  }
+  std::string tmpl =
+      (fs::temp_directory_path() / ("vgrasp-external-" + std::to_string(getpid()) + "-XXXXXX"))
+          .string();
   if (!mkdtemp(tmpl.data()))
     throw Error("external detector: cannot create a temporary folder in " +
                 fs::temp_directory_path().string());

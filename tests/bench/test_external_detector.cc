@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
 
 #include <filesystem>
 #include <fstream>
@@ -231,6 +234,49 @@ TEST_F(ExternalDetectorTest, ACommandThatDoesNotStartIsAFault) {
   const ExternalDetector d(s, params_, stage());
   const std::string msg = test::error_of([&] { detect(d); });
   EXPECT_NE(msg.find("exited with status 127"), std::string::npos) << msg;
+}
+
+// Alive and not a zombie (a dead process whose parent has not reaped it yet counts as gone).
+bool running(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const size_t close = line.rfind(')');
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z';
+}
+
+TEST_F(ExternalDetectorTest, AKilledExperimentLeavesNoDetectorBehind) {
+  const fs::path pid_file = dir_ / "pid";
+  const ExternalDetectorSpec spec = program("open('" + pid_file.string() +
+                                            "', 'w').write(str(os.getpid()))\n"
+                                            "time.sleep(600)\n");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {  // an experiment that will be killed -9 while its detector works
+    const ExternalDetector d(spec, params_, stage());
+    try {
+      detect(d);
+    } catch (...) {
+    }
+    _exit(0);
+  }
+  pid_t detector = 0;
+  for (int i = 0; i < 200 && detector == 0; ++i) {
+    std::ifstream in(pid_file);
+    if (!(in >> detector)) detector = 0;
+    if (detector == 0) usleep(50000);
+  }
+  ASSERT_GT(detector, 0) << "the detector never started";
+  EXPECT_TRUE(running(detector));
+  kill(child, SIGKILL);
+  waitpid(child, nullptr, 0);
+  bool gone = false;
+  for (int i = 0; i < 100 && !gone; ++i) {
+    gone = !running(detector);
+    if (!gone) usleep(50000);
+  }
+  EXPECT_TRUE(gone) << "the detector (pid " << detector << ") outlived the killed experiment";
+  if (!gone) kill(detector, SIGKILL);
 }
 
 // One round on a backend that observes the small frame and executes nothing: the fault ends the
