@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <cctype>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -35,17 +37,39 @@ std::string round_file(const std::string& out, const StageSpec& s, int k) {
   return (fs::path(out) / "rounds" / (file_id(s) + "_r" + std::to_string(k) + ".jsonl")).string();
 }
 
+// OUT/running/<round>: which process plays a round now (vgrasp status).
+std::string running_marker(const std::string& out, const StageSpec& s, int k) {
+  return (fs::path(out) / "running" / (file_id(s) + "_r" + std::to_string(k))).string();
+}
+
+std::string host_name() {
+  char h[256] = "";
+  gethostname(h, sizeof h - 1);
+  return h;
+}
+
+// "host pid job" of this process (job: the Slurm array task "A_K", the job id, or "-").
+std::string this_process() {
+  const char* array = std::getenv("SLURM_ARRAY_JOB_ID");
+  const char* task = std::getenv("SLURM_ARRAY_TASK_ID");
+  const char* job = std::getenv("SLURM_JOB_ID");
+  const std::string j = array && task ? std::string(array) + "_" + task : job ? job : "-";
+  return host_name() + " " + std::to_string(getpid()) + " " + (j.empty() ? "-" : j) + "\n";
+}
+
 // An exclusive lock on the folder for the whole run (released when the process ends, however).
 class FolderLock {
  public:
-  explicit FolderLock(const std::string& out) {
+  // `shared`: the array tasks of one Slurm submission, which write disjoint rounds.
+  FolderLock(const std::string& out, bool shared) {
     const std::string path = (fs::path(out) / ".lock").string();
     fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd_ < 0) throw Error(path + ": cannot create the experiment's lock file");
     // A killed run's workers may take a moment to release it (they die with their parent): wait
     // up to 2 s before refusing.
     bool locked = false;
-    for (int i = 0; i < 40 && !(locked = flock(fd_, LOCK_EX | LOCK_NB) == 0); ++i) usleep(50000);
+    const int how = (shared ? LOCK_SH : LOCK_EX) | LOCK_NB;
+    for (int i = 0; i < 40 && !(locked = flock(fd_, how) == 0); ++i) usleep(50000);
     if (!locked) {
       close(fd_);
       throw Error(out + ": another experiment is writing to this folder (" + path +
@@ -132,6 +156,8 @@ void run_tasks(const std::vector<std::pair<StageSpec, int>>& tasks, const Experi
   for (const auto& [stage, k] : tasks) {
     const GraspDetector& det = detectors->detector(stage);
     const uint64_t seed = p.first_seed + static_cast<uint64_t>(k);
+    const std::string marker = running_marker(out, stage, k);
+    write_file_atomic(marker, this_process());
     const auto round = source->make(stage, seed);
     const RoundLog log = run_round(stage, k, seed, *round, det, p);
     std::string text;
@@ -139,6 +165,8 @@ void run_tasks(const std::vector<std::pair<StageSpec, int>>& tasks, const Experi
     text += "#timings\n";
     for (const auto& t : log.timings) text += to_json_line(t) + "\n";
     write_file_atomic(round_file(out, stage, k), text);
+    std::error_code ec;
+    fs::remove(marker, ec);
     done();
   }
 }
@@ -251,61 +279,155 @@ std::string folder_for(const std::string& out, const Manifest& now) {
   throw Error(out + ": 999 folders " + base + "-N exist with other settings");
 }
 
-int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,
-                   const DetectorSourceFactory& ds, const RoundSourceFactory& factory,
-                   const std::string& out, const Manifest& manifest) {
+namespace {
+
+// With the lock held: the manifest checked or written, and the plan.
+void prepare_locked(const std::vector<StageSpec>& stages, const ExperimentParams& p,
+                    const std::string& out, const Manifest& manifest) {
+  Manifest m = experiment_manifest(p);
+  m.insert(m.end(), manifest.begin(), manifest.end());
+  check_manifest(out, m);
+  nlohmann::json plan = {{"rounds", p.rounds}, {"stages", nlohmann::json::array()}};
+  for (const auto& s : stages) plan["stages"].push_back(s.id());
+  write_file_atomic((fs::path(out) / "plan.json").string(), plan.dump(2) + "\n");
+}
+
+// The rounds of a folder's plan that have no round file: "stage rK, ..." (the first few).
+std::string missing_rounds(const std::vector<StageSpec>& stages, const ExperimentParams& p,
+                           const std::string& out, int* count) {
+  std::string list;
+  int n = 0;
+  for (const auto& s : stages)
+    for (int k = 0; k < p.rounds; ++k)
+      if (!fs::exists(round_file(out, s, k)) && ++n <= 5)
+        list += (list.empty() ? "" : ", ") + s.id() + " r" + std::to_string(k);
+  *count = n;
+  return list;
+}
+
+}  // namespace
+
+void prepare_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,
+                        const std::string& out, const Manifest& manifest) {
   p.validate();
   if (stages.empty()) throw Error("experiment: no stages");
   fs::create_directories(fs::path(out) / "rounds");
-  const FolderLock lock(out);
-  {
-    Manifest m = experiment_manifest(p);
-    m.insert(m.end(), manifest.begin(), manifest.end());
-    check_manifest(out, m);
+  const FolderLock lock(out, false);
+  prepare_locked(stages, p, out, manifest);
+}
+
+std::vector<RoundState> experiment_status(const std::string& out) {
+  const std::string plan_file = (fs::path(out) / "plan.json").string();
+  nlohmann::json plan;
+  try {
+    std::ifstream in(plan_file);
+    if (!in) throw std::runtime_error("no such file");
+    plan = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw input_error(plan_file, "",
+                      std::string("not an experiment folder's plan (") + e.what() + ")");
   }
-  // Resume: a round whose file exists is done (files are only ever renamed into place complete) —
-  // unless it was scored otherwise, which would mix two experiments in one table.
-  std::vector<std::pair<StageSpec, int>> todo;
-  for (const auto& s : stages)
-    for (int k = 0; k < p.rounds; ++k) {
-      const std::string f = round_file(out, s, k);
-      if (!fs::exists(f)) {
-        todo.emplace_back(s, k);
-        continue;
+  std::vector<RoundState> st;
+  const std::string here = host_name();
+  for (const auto& id : plan.at("stages")) {
+    for (int k = 0; k < plan.at("rounds").get<int>(); ++k) {
+      RoundState r;
+      r.stage = id.get<std::string>();
+      r.round = k;
+      std::string fid = r.stage;
+      for (char& c : fid)
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-'))
+          c = '_';
+      const fs::path rf = fs::path(out) / "rounds" / (fid + "_r" + std::to_string(k) + ".jsonl");
+      const fs::path mk = fs::path(out) / "running" / (fid + "_r" + std::to_string(k));
+      if (fs::exists(rf)) {
+        r.state = RoundState::State::Done;
+      } else if (std::ifstream m(mk); m) {
+        std::string host, job;
+        long pid = 0;
+        m >> host >> pid >> job;
+        // On this host a marker whose process is gone is a round that was cut short.
+        const bool alive = host != here || (pid > 0 && kill(static_cast<pid_t>(pid), 0) == 0);
+        if (alive) {
+          r.state = RoundState::State::Running;
+          r.where =
+              host + " pid " + std::to_string(pid) + (job != "-" ? " (Slurm job " + job + ")" : "");
+        }
       }
-      if (const std::string why = round_file_problem(f, s, k); !why.empty()) {
-        std::fprintf(stderr, "experiment: %s cannot be used (%s); running that round again\n",
-                     f.c_str(), why.c_str());
-        fs::remove(f);
-        todo.emplace_back(s, k);
-        continue;
-      }
-      std::ifstream in(f);
-      std::string first;
-      std::getline(in, first);
-      TrialRecord head;
-      try {
-        head = trial_record_from_json(first, f, 1);
-      } catch (const Error&) {
-        throw input_error(f, "line 1", "not a JSON round record");
-      }
-      // A round ended by a fault at its first observation has no head: nothing to compare.
-      const std::string was = head.event == TrialEvent::Round ? head.scorer : "onnx";
-      const bool was_clearance = head.event == TrialEvent::Round && head.clearance;
-      if (was_clearance != p.clearance)
-        throw input_error(f, "clearance",
-                          std::string("this round ran ") + (was_clearance ? "with" : "without") +
-                              " --clearance, this run " + (p.clearance ? "with" : "without") +
-                              " it; use another --out folder");
-      if (was != p.scorer)
-        throw input_error(f, "scorer",
-                          "this round was scored by '" + was + "', this run asks for '" + p.scorer +
-                              "'; use another --out folder");
+      st.push_back(r);
     }
-  const int total = static_cast<int>(stages.size()) * p.rounds;
-  const int finished = total - static_cast<int>(todo.size());
+  }
+  return st;
+}
+
+int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,
+                   const DetectorSourceFactory& ds, const RoundSourceFactory& factory,
+                   const std::string& out, const Manifest& manifest, const RunPart& part) {
+  p.validate();
+  if (stages.empty()) throw Error("experiment: no stages");
+  if (part.tasks < 1 || part.task < 0 || part.task >= part.tasks)
+    throw Error("experiment: task " + std::to_string(part.task) + " of " +
+                std::to_string(part.tasks) + " does not exist");
+  fs::create_directories(fs::path(out) / "rounds");
+  fs::create_directories(fs::path(out) / "running");
+  const FolderLock lock(out, part.tasks > 1 && !part.merge_only);
+  prepare_locked(stages, p, out, manifest);
+  // This process's block of the (stage, round) list; every round found is checked, whoever ran it.
+  std::vector<std::pair<StageSpec, int>> all, todo;
+  for (const auto& s : stages)
+    for (int k = 0; k < p.rounds; ++k) all.emplace_back(s, k);
+  const size_t first = part.merge_only ? 0
+                                       : all.size() * static_cast<size_t>(part.task) /
+                                             static_cast<size_t>(part.tasks);
+  const size_t last = part.merge_only ? 0
+                                      : all.size() * static_cast<size_t>(part.task + 1) /
+                                            static_cast<size_t>(part.tasks);
+  for (size_t i = 0; i < all.size(); ++i) {
+    const auto& [s, k] = all[i];
+    const bool mine = i >= first && i < last;
+    // Resume: a round whose file exists is done (files are only ever renamed into place complete)
+    // — unless it was scored otherwise, which would mix two experiments in one table.
+    const std::string f = round_file(out, s, k);
+    if (!fs::exists(f)) {
+      if (mine) todo.emplace_back(s, k);
+      continue;
+    }
+    if (const std::string why = round_file_problem(f, s, k); !why.empty()) {
+      if (!mine && !part.whole()) continue;  // another task's to redo; the merge will say
+      std::fprintf(stderr, "experiment: %s cannot be used (%s); running that round again\n",
+                   f.c_str(), why.c_str());
+      fs::remove(f);
+      todo.emplace_back(s, k);
+      continue;
+    }
+    std::ifstream in(f);
+    std::string line;
+    std::getline(in, line);
+    TrialRecord head;
+    try {
+      head = trial_record_from_json(line, f, 1);
+    } catch (const Error&) {
+      throw input_error(f, "line 1", "not a JSON round record");
+    }
+    // A round ended by a fault at its first observation has no head: nothing to compare.
+    const std::string was = head.event == TrialEvent::Round ? head.scorer : "onnx";
+    const bool was_clearance = head.event == TrialEvent::Round && head.clearance;
+    if (was_clearance != p.clearance)
+      throw input_error(f, "clearance",
+                        std::string("this round ran ") + (was_clearance ? "with" : "without") +
+                            " --clearance, this run " + (p.clearance ? "with" : "without") +
+                            " it; use another --out folder");
+    if (was != p.scorer)
+      throw input_error(f, "scorer",
+                        "this round was scored by '" + was + "', this run asks for '" + p.scorer +
+                            "'; use another --out folder");
+  }
   {
-    ProgressLine progress("experiment: round", finished, total, p.progress);
+    const int total = static_cast<int>(last - first);
+    ProgressLine progress(
+        part.tasks > 1 ? "experiment task " + std::to_string(part.task) + ": round"
+                       : "experiment: round",
+        total - static_cast<int>(todo.size()), total, p.progress && !part.merge_only);
     const int jobs = std::min<int>(p.jobs, static_cast<int>(todo.size()));
     if (jobs <= 1) {
       run_tasks(todo, p, ds, factory, out, [&] { progress.step(); });
@@ -326,6 +448,13 @@ int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams&
             out + "/rounds, run again to resume");
     }
   }
+  if (!part.merge) return static_cast<int>(todo.size());
+  int missing = 0;
+  const std::string list = missing_rounds(stages, p, out, &missing);
+  if (missing > 0)
+    throw Error(out + ": " + std::to_string(missing) + " round(s) are not done yet (" + list +
+                (missing > 5 ? ", ..." : "") + "); vgrasp status --out " + out +
+                " says which; submit again to run them");
   // Merge in stage and round order.
   std::string trials, timings;
   for (const auto& s : stages)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/background.h"
@@ -38,7 +39,12 @@ void write_h5(const std::string& path, const Examples& e, const GraspImageParams
   bool ok = true;
   auto put = [&](const char* name, hid_t type, const std::vector<hsize_t>& dims, const void* data) {
     const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
-    const hid_t ds = H5Dcreate2(f, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    // No modification times in the file: the same examples give the same bytes (a Slurm run's
+    // merged file equals a single machine's).
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_obj_track_times(dcpl, 0);
+    const hid_t ds = H5Dcreate2(f, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    H5Pclose(dcpl);
     ok =
         ok && ds >= 0 && (e.n == 0 || H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0);
     if (ds >= 0) H5Dclose(ds);
@@ -271,6 +277,73 @@ TrainingDataStats generate_training_data(const TrainingDataParams& p, const std:
       for (const auto& s : shards) std::filesystem::remove(s);
     }
   }
+  write_h5(path, ex, p.image);
+  return stats_of(ex, p.rounds);
+}
+
+namespace {
+std::string round_shard(const std::string& dir, int r) {
+  return (std::filesystem::path(dir) / ("round-" + std::to_string(r) + ".h5")).string();
+}
+}  // namespace
+
+int generate_training_rounds(const TrainingDataParams& p, int first, int last,
+                             const std::string& dir) {
+  if (p.scene_files.empty()) throw Error("training data: no scene files");
+  if (first < 0 || last > p.rounds || first > last)
+    throw Error("training data: rounds " + std::to_string(first) + ".." + std::to_string(last) +
+                " are not in 0.." + std::to_string(p.rounds));
+  if (p.first_seed < 100000)
+    throw Error("training data: seeds below 100000 overlap development and evaluation seeds");
+  for (const auto& f : p.scene_files) load_scene(f);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  std::filesystem::create_directories(dir);
+  std::vector<int> todo;  // a round whose file exists is done (files are renamed into place)
+  for (int r = first; r < last; ++r)
+    if (!std::filesystem::exists(round_shard(dir, r))) todo.push_back(r);
+  ProgressLine progress("training data: round", last - first - static_cast<int>(todo.size()),
+                        last - first, p.progress);
+  auto run = [&](const std::vector<int>& mine, const std::function<void()>& tick) {
+    for (int r : mine) {
+      Examples ex;
+      generate_rounds(p, r, r + 1, ex, [] {});
+      write_h5(round_shard(dir, r), ex, p.image);
+      tick();
+    }
+  };
+  const int jobs = std::min<int>(p.jobs, static_cast<int>(todo.size()));
+  if (jobs <= 1) {
+    run(todo, [&] { progress.step(); });
+  } else if (!run_worker_processes(
+                 jobs, "training data",
+                 [&](int j, const std::function<void()>& tick) {
+                   std::vector<int> mine;
+                   for (size_t i = static_cast<size_t>(j); i < todo.size();
+                        i += static_cast<size_t>(jobs))
+                     mine.push_back(todo[i]);
+                   run(mine, tick);
+                 },
+                 [&] { progress.step(); })) {
+    throw Error(dir +
+                ": a training-data worker failed (see its message above); finished rounds "
+                "are kept, run again to resume");
+  }
+  return static_cast<int>(todo.size());
+}
+
+TrainingDataStats merge_training_rounds(const TrainingDataParams& p, const std::string& dir,
+                                        const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  std::string missing;
+  int n = 0;
+  for (int r = 0; r < p.rounds; ++r)
+    if (!std::filesystem::exists(round_shard(dir, r)) && ++n <= 5)
+      missing += (missing.empty() ? "" : ", ") + std::to_string(r);
+  if (n > 0)
+    throw Error(dir + ": " + std::to_string(n) + " training round(s) are not done yet (" + missing +
+                (n > 5 ? ", ..." : "") + "); submit again to run them");
+  Examples ex;
+  for (int r = 0; r < p.rounds; ++r) append_h5(round_shard(dir, r), ex, p.image);
   write_h5(path, ex, p.image);
   return stats_of(ex, p.rounds);
 }

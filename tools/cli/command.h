@@ -28,6 +28,7 @@ const Command& calibrate_command();
 const Command& board_command();
 const Command& scenes_command();
 const Command& objects_command();
+const Command& status_command();
 
 // Options several commands share, with the same meaning everywhere.
 std::vector<Option> scene_options();  // --scene, --seed, --cameras, --no-noise, --objects

@@ -6,8 +6,10 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <tuple>
 
 #include "command.h"
+#include "slurm.h"
 #include "user_detectors.h"
 #include "vgrasp/bench/experiment.h"
 #include "vgrasp/core/atomic_file.h"
@@ -266,8 +268,34 @@ int run(const Options& o) {
                    out.c_str(), chosen.c_str());
     out = chosen;
   }
-  const int ran =
-      bench::run_experiment(stages, p, bench::classifier_detectors(ds), source, out, manifest);
+  bench::RunPart part;
+  if (const auto t = o.text("--task")) {
+    std::tie(part.task, part.tasks) = parse_task(*t);
+    part.merge = false;
+  }
+  part.merge_only = o.flag("--merge");
+  if (part.merge_only && part.tasks > 1) throw Error("--merge: not with --task");
+  if (o.flag("--slurm")) {
+    if (hardware) throw Error("--slurm: the hardware backend runs on the robot's computer");
+    if (part.tasks > 1 || part.merge_only) throw Error("--slurm: not with --task or --merge");
+    const SlurmOptions so = slurm_options_of(o);
+    out = fs::absolute(out).lexically_normal().string();
+    // The folder says what it will hold before any task runs (and refuses other settings now).
+    if (!so.dry_run) bench::prepare_experiment(stages, p, out, manifest);
+    const std::string again =
+        command_again(o, {"--slurm", "--tasks", "--cpus-per-task", "--partition", "--time",
+                          "--sbatch-args", "--dry-run", "--jobs", "--out", "--new-folder"}) +
+        " --out " + shell_quote(out);
+    submit_to_slurm(so, out, "vgrasp-" + fs::path(out).filename().string(), again, again);
+    return 0;
+  }
+  const int ran = bench::run_experiment(stages, p, bench::classifier_detectors(ds), source, out,
+                                        manifest, part);
+  if (!part.merge) {
+    std::printf("task %d of %d: %d round(s) run now into %s (the merge job writes the tables)\n",
+                part.task, part.tasks, ran, out.c_str());
+    return 0;
+  }
   write_tables(out);
   std::printf(
       "\n%d stage(s) x %d round(s), protocol %s, seeds %llu..%llu; %d round(s) run now, the "
@@ -295,7 +323,7 @@ Option config_option() {
 }
 
 const Command& experiment_command() {
-  static const Command c = {
+  static Command c = {
       "experiment",
       "the paper's clearing experiments (§4.2-4.3): stages of background x cameras x\n"
       "detector, rounds of trials executed by the simulated arm; writes the trial log and\n"
@@ -357,6 +385,11 @@ const Command& experiment_command() {
         "answer the operator's questions with yes (dry runs against the stand-in driver only)"}},
       "A killed run resumes: run the same command again (finished rounds are kept in\nDIR/rounds).",
       run};
+  static const bool with_slurm = [] {
+    for (auto& opt : slurm_options()) c.options.push_back(opt);
+    return true;
+  }();
+  (void)with_slurm;
   return c;
 }
 

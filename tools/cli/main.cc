@@ -21,16 +21,10 @@ int run_scenes(const Options&) {
 }
 
 std::vector<const Command*> commands() {
-  return {&experiment_command(),
-          &table2_command(),
-          &render_command(),
-          &perceive_command(),
-          &perception_report_command(),
-          &training_data_command(),
-          &calibrate_command(),
-          &board_command(),
-          &scenes_command(),
-          &objects_command()};
+  return {&experiment_command(),    &table2_command(),    &status_command(),
+          &render_command(),        &perceive_command(),  &perception_report_command(),
+          &training_data_command(), &calibrate_command(), &board_command(),
+          &scenes_command(),        &objects_command()};
 }
 
 std::string indent(const std::string& text, const std::string& pad) {

@@ -33,6 +33,9 @@ class Options {
   std::optional<std::vector<std::string>> list(const char* name) const;
   std::optional<std::vector<double>> numbers(const char* name) const;
   const std::string& command() const { return command_; }
+  // The options as given (name, value; "" for a flag), in order: to run the same command again
+  // elsewhere (a Slurm task).
+  const std::vector<std::pair<std::string, std::string>>& given() const { return given_; }
 
  private:
   const Option& spec(const char* name) const;  // throws if the command has no such option

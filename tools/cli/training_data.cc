@@ -3,9 +3,15 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "slurm.h"
+#include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/file_hash.h"
 #include "vgrasp/sim/run_config.h"
 #include "vgrasp/sim/training_data.h"
 
@@ -16,6 +22,42 @@ namespace {
 
 // Training seeds start at 100000: disjoint from development (< 1000) and evaluation seeds.
 constexpr uint64_t kFirstTrainingSeed = 100000;
+
+// Every setting that changes the examples: a folder of parts made with others is refused.
+std::map<std::string, std::string> manifest_of(const sim::TrainingDataParams& p, const Options& o) {
+  std::map<std::string, std::string> m;
+  for (const char* k : {"--seed", "--rounds", "--per-round", "--candidates", "--carry-time"})
+    m[k] = o.text(k).value_or("default");
+  for (const char* k :
+       {"--geometric-only", "--skip-background", "--dilate", "--clearance", "--label-v4"})
+    m[k] = o.flag(k) ? "true" : "false";
+  m["--config"] = o.text("--config") ? file_hash(*o.text("--config")) : "none";
+  std::string scenes;
+  for (const auto& f : p.scene_files) scenes += file_hash(f) + " ";
+  m["scenes"] = scenes;
+  return m;
+}
+
+void check_manifest(const std::string& parts, const std::map<std::string, std::string>& now) {
+  const fs::path f = fs::path(parts) / "manifest.json";
+  fs::create_directories(parts);
+  if (fs::exists(f)) {
+    std::map<std::string, std::string> was;
+    try {
+      std::ifstream in(f);
+      was = nlohmann::json::parse(in).get<std::map<std::string, std::string>>();
+    } catch (const std::exception& e) {
+      throw input_error(f.string(), "", std::string("not a manifest (") + e.what() + ")");
+    }
+    for (const auto& [k, v] : now)
+      if (!was.count(k) || was.at(k) != v)
+        throw input_error(f.string(), k,
+                          "these parts were made with '" + (was.count(k) ? was.at(k) : "?") +
+                              "', this run has '" + v + "'; use another --out");
+    return;
+  }
+  write_file_atomic(f.string(), nlohmann::json(now).dump(2) + "\n");
+}
 
 int run(const Options& o) {
   sim::TrainingDataParams p;
@@ -54,7 +96,32 @@ int run(const Options& o) {
   fs::create_directories(fs::path(out).parent_path().empty() ? fs::path(".")
                                                              : fs::path(out).parent_path());
   const auto t0 = std::chrono::steady_clock::now();
-  const sim::TrainingDataStats st = sim::generate_training_data(p, out);
+  // In pieces (Slurm): the rounds' files and the job's state in OUT.parts/ beside the file.
+  const std::string parts = fs::absolute(out).string() + ".parts";
+  const bool task = o.text("--task").has_value(), merge = o.flag("--merge");
+  if (o.flag("--slurm") || task || merge) {
+    if (task && merge) throw Error("--merge: not with --task");
+    const SlurmOptions so = slurm_options_of(o);
+    if (!(o.flag("--slurm") && so.dry_run)) check_manifest(parts, manifest_of(p, o));
+    if (o.flag("--slurm")) {
+      if (task || merge) throw Error("--slurm: not with --task or --merge");
+      const std::string again =
+          command_again(o, {"--slurm", "--tasks", "--cpus-per-task", "--partition", "--time",
+                            "--sbatch-args", "--dry-run", "--jobs", "--out"}) +
+          " --out " + shell_quote(fs::absolute(out).string());
+      submit_to_slurm(so, parts, "vgrasp-training", again, again);
+      return 0;
+    }
+    if (task) {
+      const auto [k, n] = parse_task(*o.text("--task"));
+      const int ran = sim::generate_training_rounds(p, p.rounds * k / n, p.rounds * (k + 1) / n,
+                                                    parts + "/rounds");
+      std::printf("task %d of %d: %d round(s) run now into %s/rounds\n", k, n, ran, parts.c_str());
+      return 0;
+    }
+  }
+  const sim::TrainingDataStats st = merge ? sim::merge_training_rounds(p, parts + "/rounds", out)
+                                          : sim::generate_training_data(p, out);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf(
       "wrote %s: %d rounds, %d examples; physics labels %d positive (%.1f %%), geometric %d "
@@ -68,7 +135,7 @@ int run(const Options& o) {
 }  // namespace
 
 const Command& training_data_command() {
-  static const Command c = {
+  static Command c = {
       "training-data",
       "grasp images and labels from simulation for the classifier (HDF5)",
       {{"--rounds", "K", "rounds, cycling steps, pillars, tabletop x 1, 2 cameras (default 5)"},
@@ -87,8 +154,15 @@ const Command& training_data_command() {
         "s of the physics label's carry to the box; 0: lift only (default 1.5)"},
        {"--jobs", "J", "worker processes over rounds; the same file for any J (default 1)"},
        config_option()},
-      "",
+      "With --slurm the rounds run as a Slurm job array into OUT.parts/ (one file per round,\n"
+      "kept when a task fails: the same command resubmits the rest) and a dependent job\n"
+      "merges them into OUT, the file a single machine writes.",
       run};
+  static const bool with_slurm = [] {
+    for (auto& opt : slurm_options()) c.options.push_back(opt);
+    return true;
+  }();
+  (void)with_slurm;
   return c;
 }
 

@@ -55,6 +55,36 @@ std::string manifest_differences(const std::string& out, const Manifest& now, in
 // first OUT-2, OUT-3, ... that is; never a folder with other settings.
 std::string folder_for(const std::string& out, const Manifest& now);
 
+// Which part of an experiment this process does (issue 17: Slurm array tasks share one --out).
+// The (stage, round) pairs in stage and round order are cut into `tasks` contiguous blocks; this
+// process runs block `task` (rounds already in OUT/rounds are skipped) and merges only when
+// `merge`; with `merge_only` it runs nothing and merges, refusing while a round is missing.
+// Tasks hold the folder's lock shared (they are one run), everything else exclusive.
+struct RunPart {
+  int task = 0, tasks = 1;
+  bool merge = true;
+  bool merge_only = false;
+  bool whole() const { return tasks == 1 && !merge_only; }
+};
+
+// The state of each round of an experiment folder (vgrasp status): its plan (OUT/plan.json,
+// written by every run: the stage ids and the round count), the round files, and the markers a
+// process leaves in OUT/running while it plays a round (host, pid, Slurm job; gone when the round
+// is written or, on this host, when the process is).
+struct RoundState {
+  std::string stage;
+  int round = 0;
+  enum class State { Done, Running, Missing } state = State::Missing;
+  std::string where;  // Running: "host pid N (Slurm job J)"
+};
+std::vector<RoundState> experiment_status(const std::string& out);
+
+// Creates OUT and checks or writes OUT/manifest.json and OUT/plan.json, as run_experiment does
+// before its first round (the Slurm submission: the folder says what it will hold before any task
+// runs).
+void prepare_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,
+                        const std::string& out, const Manifest& manifest = {});
+
 // Runs every (stage, round) not already in OUT/rounds, then writes OUT/trials.jsonl and
 // OUT/timings.jsonl. Returns the number of rounds run now (0: everything was in the log).
 //  - OUT/manifest.json is written before the first round; a rerun whose manifest differs is
@@ -66,6 +96,7 @@ std::string folder_for(const std::string& out, const Manifest& now);
 //    file stays under OUT/rounds whatever the background's name.
 int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,
                    const DetectorSourceFactory& detectors, const RoundSourceFactory& source,
-                   const std::string& out_dir, const Manifest& manifest = {});
+                   const std::string& out_dir, const Manifest& manifest = {},
+                   const RunPart& part = {});
 
 }  // namespace vgrasp::bench

@@ -68,4 +68,14 @@ struct TrainingDataStats {
 // renamed. Deterministic per parameters.
 TrainingDataStats generate_training_data(const TrainingDataParams& p, const std::string& path);
 
+// The same work in pieces (issue 17: Slurm array tasks): rounds [first, last) each written to
+// DIR/round-<k>.h5, atomically, over p.jobs worker processes; rounds whose file exists are kept
+// (a resubmitted task resumes). Returns the rounds run now.
+int generate_training_rounds(const TrainingDataParams& p, int first, int last,
+                             const std::string& dir);
+// Every round's file in DIR merged in round order into `path`: byte for byte the file
+// generate_training_data writes for `p`. Throws naming the rounds that are missing.
+TrainingDataStats merge_training_rounds(const TrainingDataParams& p, const std::string& dir,
+                                        const std::string& path);
+
 }  // namespace vgrasp::sim
