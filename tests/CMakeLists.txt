@@ -62,6 +62,15 @@ vgrasp_test(test_experiment sim/test_experiment.cc)
 vgrasp_test(test_user_objects sim/test_user_objects.cc)
 target_compile_definitions(test_user_objects PRIVATE VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
 add_dependencies(test_user_objects vgrasp)
+# Slurm job arrays on a real single-node Slurm started by the suite (tools/slurm_cluster.sh).
+add_executable(test_slurm sim/test_slurm.cc)
+target_link_libraries(test_slurm PRIVATE GTest::gtest_main vgrasp_core)
+target_compile_definitions(test_slurm PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}"
+                                              VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
+add_dependencies(test_slurm vgrasp)
+# One ctest test for the whole suite: one cluster and one local reference run for its four tests.
+add_test(NAME Slurm.JobArrays COMMAND test_slurm)
+set_tests_properties(Slurm.JobArrays PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
 target_link_libraries(test_experiment PRIVATE nlohmann_json::nlohmann_json)
 # The kill -9 test runs the command line itself, alone (its timing is the point).
 add_executable(test_kill9 sim/test_kill9.cc)

@@ -26,6 +26,8 @@ PACKAGES=(
   python3-torch python3-onnx python3-h5py python3-numpy python3-yaml
   # tests and benchmarks (valgrind: callgrind's client requests in vgrasp_bench_detection --profile)
   libgtest-dev libgmock-dev valgrind
+  # Slurm job arrays (--slurm) and their tests: a real single-node Slurm with munge
+  slurmctld slurmd slurm-client munge
   # the sanitize preset: clang with its sanitizer runtimes (ASan, UBSan) and libFuzzer (tests/fuzz)
   clang libclang-rt-14-dev libfuzzer-14-dev
 )
