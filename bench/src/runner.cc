@@ -372,10 +372,12 @@ int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams&
   fs::create_directories(fs::path(out) / "running");
   const FolderLock lock(out, part.tasks > 1 && !part.merge_only);
   prepare_locked(stages, p, out, manifest);
-  // This process's block of the (stage, round) list; every round found is checked, whoever ran it.
+  // This process's block of the (round, stage) list — round-major, so that each array task holds
+  // the same rounds of every stage and the stages' costs (gpd ~4x vcloud per detection) even out
+  // over the tasks (docs/issue17/measurements.md); every round found is checked, whoever ran it.
   std::vector<std::pair<StageSpec, int>> all, todo;
-  for (const auto& s : stages)
-    for (int k = 0; k < p.rounds; ++k) all.emplace_back(s, k);
+  for (int k = 0; k < p.rounds; ++k)
+    for (const auto& s : stages) all.emplace_back(s, k);
   const size_t first = part.merge_only ? 0
                                        : all.size() * static_cast<size_t>(part.task) /
                                              static_cast<size_t>(part.tasks);

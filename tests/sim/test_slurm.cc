@@ -128,7 +128,7 @@ TEST_F(Slurm, ATaskCancelledMidwayAndSubmittedAgainCompletesTheSameLog) {
   const std::string submit =
       kBinary + kArgs + " --slurm --tasks 2 --cpus-per-task 1 --out " + out.string();
   ASSERT_EQ(sh(submit, dir_ / "submit1.txt"), 0) << read_text(dir_ / "submit1.txt");
-  // Task 1 runs the gpd stage (the slower); cancel it once the first round of either is in.
+  // Task 1 runs rounds 2-3 of both stages; cancel it once the first round of either task is in.
   for (int i = 0; i < 600 && files_in(out / "rounds") == 0; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const std::string array = job_ids(out).substr(0, job_ids(out).find(','));

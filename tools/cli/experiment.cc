@@ -292,8 +292,11 @@ int run(const Options& o) {
   const int ran = bench::run_experiment(stages, p, bench::classifier_detectors(ds), source, out,
                                         manifest, part);
   if (!part.merge) {
-    std::printf("task %d of %d: %d round(s) run now into %s (the merge job writes the tables)\n",
-                part.task, part.tasks, ran, out.c_str());
+    std::printf(
+        "task %d of %d: %d round(s) run now into %s in %.0f s (the merge job writes the "
+        "tables)\n",
+        part.task, part.tasks, ran, out.c_str(),
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     return 0;
   }
   write_tables(out);

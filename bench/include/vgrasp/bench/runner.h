@@ -56,8 +56,8 @@ std::string manifest_differences(const std::string& out, const Manifest& now, in
 std::string folder_for(const std::string& out, const Manifest& now);
 
 // Which part of an experiment this process does (issue 17: Slurm array tasks share one --out).
-// The (stage, round) pairs in stage and round order are cut into `tasks` contiguous blocks; this
-// process runs block `task` (rounds already in OUT/rounds are skipped) and merges only when
+// The (round, stage) pairs in round-major order are cut into `tasks` contiguous blocks (a block
+// of rounds of every stage); this process runs block `task` (rounds already in OUT/rounds are skipped) and merges only when
 // `merge`; with `merge_only` it runs nothing and merges, refusing while a round is missing.
 // Tasks hold the folder's lock shared (they are one run), everything else exclusive.
 struct RunPart {
