@@ -32,7 +32,7 @@ done
 mkdir -p "$dir"/{state,spool,log}
 mkdir -p -m 700 "$dir/munge"
 [ -f "$dir/munge/munge.key" ] || { dd if=/dev/urandom of="$dir/munge/munge.key" bs=1024 count=1 2>/dev/null; chmod 600 "$dir/munge/munge.key"; }
-munged -f --key-file="$dir/munge/munge.key" --socket="$dir/munge/munge.sock" \
+env -u LD_PRELOAD munged -f --key-file="$dir/munge/munge.key" --socket="$dir/munge/munge.sock" \
   --pid-file="$dir/munge/munged.pid" --log-file="$dir/munge/munged.log" \
   --seed-file="$dir/munge/munged.seed"
 free_port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
@@ -70,8 +70,10 @@ NodeName=$host CPUs=$(nproc) State=UNKNOWN
 PartitionName=vgrasp Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF=$conf
-slurmctld -c
-slurmd -c
+# The daemons without the caller's preloads (the sanitize preset preloads Mesa's driver into the
+# tests; the jobs still get the submitter's environment from sbatch).
+env -u LD_PRELOAD slurmctld -c
+env -u LD_PRELOAD slurmd -c
 for i in $(seq 100); do
   if sinfo -h -o %T 2>/dev/null | grep -q idle; then
     echo "export SLURM_CONF=$conf"
