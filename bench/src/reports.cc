@@ -84,6 +84,7 @@ std::vector<StageSummary> summarise(const std::string& trials_path,
         ++s.rounds;
         s.placed += r.objects_placed;
         s.completeness += r.completeness;
+        s.completeness_by_round.push_back({r.completeness});
         s.oracle_k = std::max(s.oracle_k, r.oracle_k);  // 0 unless oracle-physics wrote it
         continue;
       default:
@@ -111,6 +112,7 @@ std::vector<StageSummary> summarise(const std::string& trials_path,
     }
   }
   std::map<std::string, std::pair<double, int>> det_time;
+  std::map<std::string, std::map<int, std::vector<double>>> det_by_round;
   if (!timings_path.empty() && fs::exists(timings_path)) {
     std::ifstream in(timings_path);
     std::string text;
@@ -119,9 +121,11 @@ std::vector<StageSummary> summarise(const std::string& trials_path,
       ++ln;
       if (text.empty()) continue;
       const TimingRecord t = timing_record_from_json(text, timings_path, ln);
-      auto& [sum, n] = det_time[stages.of(t.stage).stage.id()];
+      const std::string id = stages.of(t.stage).stage.id();
+      auto& [sum, n] = det_time[id];
       sum += t.seconds_detection;
       ++n;
+      det_by_round[id][t.round].push_back(t.seconds_detection);
     }
   }
   for (auto& s : stages.all()) {
@@ -130,6 +134,7 @@ std::vector<StageSummary> summarise(const std::string& trials_path,
     if (det_time.count(id) && det_time[id].second)
       s.seconds_detection = det_time[id].first / det_time[id].second;
     if (s.attempts) s.seconds_execution = robot_seconds[id] / s.attempts;
+    for (auto& [k, v] : det_by_round[id]) s.seconds_by_round.push_back(std::move(v));
     s.outcomes = pairs(outcomes[id]);
     s.label_yes_arm_failed = pairs(label_yes[id]);
     s.label_no_arm_succeeded = pairs(label_no[id]);
@@ -143,6 +148,12 @@ std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
+}
+// "[lo–hi]" of the bootstrap interval over rounds, scaled, or "" with no rounds.
+std::string bracket(const std::vector<std::vector<double>>& by_round, double scale, const char* f) {
+  if (by_round.empty()) return "";
+  const auto [lo, hi] = bootstrap_mean_interval(by_round);
+  return "[" + fmt(f, scale * lo) + "–" + fmt(f, scale * hi) + "]";
 }
 }  // namespace
 
@@ -164,10 +175,10 @@ std::string table2_markdown(const std::vector<StageSummary>& v) {
                          "(paper §4.6).")
       << "\n\n";
   }
-  o << "| background | cameras | method | rounds | avg completeness | trials | attempts | removed "
-       "| "
-       "success rate [95 % CI] | objects removed [95 % CI] | avg calculation time (s) | reach "
-       "classifier | planning failures |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  o << "| background | cameras | method | rounds | avg completeness [95 % CI] | trials | attempts "
+       "| removed | success rate [95 % CI] | objects removed [95 % CI] | avg calculation time (s) "
+       "[95 % CI] | reach classifier | planning failures |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   // Wilson intervals (intervals.h): attempts are the trials of the success rate, the placed
   // objects those of the removed share.
   auto with_ci = [](double rate, int k, int n) {
@@ -176,13 +187,13 @@ std::string table2_markdown(const std::vector<StageSummary>& v) {
            "]";
   };
   for (const auto& s : v)
-    o << "| " << s.stage.background << " | " << s.stage.cameras << " | "
-      << s.stage.detector_label() << " | " << s.rounds << " | "
-      << fmt("%.1f %%", 100 * s.completeness) << " | " << s.trials << " | " << s.attempts << " | "
-      << s.removed << " | " << with_ci(s.success_rate(), s.removed, s.attempts) << " | "
+    o << "| " << s.stage.background << " | " << s.stage.cameras << " | " << s.stage.detector_label()
+      << " | " << s.rounds << " | " << fmt("%.1f %%", 100 * s.completeness) << " "
+      << bracket(s.completeness_by_round, 100, "%.0f") << " | " << s.trials << " | " << s.attempts
+      << " | " << s.removed << " | " << with_ci(s.success_rate(), s.removed, s.attempts) << " | "
       << with_ci(s.removed_share(), s.removed, s.placed) << " | "
-      << fmt("%.3f", s.seconds_detection) << " | " << fmt("%.1f %%", 100 * s.classifier_share())
-      << " | " << s.planning_failures << " |\n";
+      << fmt("%.3f", s.seconds_detection) << " " << bracket(s.seconds_by_round, 1, "%.3f") << " | "
+      << fmt("%.1f %%", 100 * s.classifier_share()) << " | " << s.planning_failures << " |\n";
   return o.str();
 }
 
@@ -190,17 +201,23 @@ std::string table2_csv(const std::vector<StageSummary>& v) {
   std::ostringstream o;
   o << "background,cameras,method,rounds,avg_completeness,trials,attempts,removed,success_rate,"
        "objects_removed,avg_calculation_time_s,reach_classifier,planning_failures,placed,"
-       "detections,success_rate_lo95,success_rate_hi95,objects_removed_lo95,objects_removed_hi95\n";
+       "detections,success_rate_lo95,success_rate_hi95,objects_removed_lo95,objects_removed_hi95,"
+       "avg_completeness_lo95,avg_completeness_hi95,avg_calculation_time_lo95,"
+       "avg_calculation_time_hi95\n";
   for (const auto& s : v) {
     const auto [slo, shi] = wilson_interval(s.removed, s.attempts);
     const auto [rlo, rhi] = wilson_interval(s.removed, s.placed);
-    o << s.stage.background << "," << s.stage.cameras << "," << s.stage.detector_label()
-      << "," << s.rounds << "," << fmt("%.4f", s.completeness) << "," << s.trials << ","
-      << s.attempts << "," << s.removed << "," << fmt("%.4f", s.success_rate()) << ","
+    o << s.stage.background << "," << s.stage.cameras << "," << s.stage.detector_label() << ","
+      << s.rounds << "," << fmt("%.4f", s.completeness) << "," << s.trials << "," << s.attempts
+      << "," << s.removed << "," << fmt("%.4f", s.success_rate()) << ","
       << fmt("%.4f", s.removed_share()) << "," << fmt("%.4f", s.seconds_detection) << ","
       << fmt("%.4f", s.classifier_share()) << "," << s.planning_failures << "," << s.placed << ","
       << s.detections << "," << fmt("%.4f", slo) << "," << fmt("%.4f", shi) << ","
-      << fmt("%.4f", rlo) << "," << fmt("%.4f", rhi) << "\n";
+      << fmt("%.4f", rlo) << "," << fmt("%.4f", rhi);
+    const auto [clo, chi] = bootstrap_mean_interval(s.completeness_by_round);
+    const auto [tlo, thi] = bootstrap_mean_interval(s.seconds_by_round);
+    o << "," << fmt("%.4f", clo) << "," << fmt("%.4f", chi) << "," << fmt("%.4f", tlo) << ","
+      << fmt("%.4f", thi) << "\n";
   }
   return o.str();
 }

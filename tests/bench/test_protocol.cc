@@ -282,7 +282,8 @@ TEST(Protocol, TheLogIsTheSameForAnyJobCountAndAfterAResume) {
   const std::string md = table2_markdown(sum);
   // Wilson 95 % by hand: 6 of 11 -> centre 0.7201 / 1.3492 = 0.5337, half 0.2536 -> [28, 79] %;
   // 6 of 40 placed -> centre 0.1980 / 1.0960 = 0.1807, half 0.1101 -> [7, 29] %.
-  EXPECT_NE(md.find("| steps | 1 | vcloud | 4 | 50.0 % | 16 | 11 | 6 | 54.5 % [28–79] | "
+  // Every round's completeness is 0.5 (the scripted backend): its bootstrap interval is [50–50].
+  EXPECT_NE(md.find("| steps | 1 | vcloud | 4 | 50.0 % [50–50] | 16 | 11 | 6 | 54.5 % [28–79] | "
                     "15.0 % [7–29] |"),
             std::string::npos)
       << md;
@@ -429,6 +430,48 @@ TEST(Intervals, WilsonIntervalMatchesTheFormulaWorkedByHand) {
   std::tie(lo, hi) = bench::wilson_interval(0, 0);
   EXPECT_EQ(lo, 0.0);
   EXPECT_EQ(hi, 1.0);
+}
+
+// The bootstrap over rounds (intervals.h) against distributions worked out by hand: with g rounds
+// drawn g times with replacement, the resampled mean takes a few values with known probabilities,
+// and the 2.5th / 97.5th percentiles (2,000 resamples) fall where those probabilities put them.
+TEST(Intervals, BootstrapOverRoundsMatchesTheResamplingDistributionWorkedByHand) {
+  using V = std::vector<std::vector<double>>;
+  // {0}, {1}: means 0, 0.5, 1 with 1/4, 1/2, 1/4: both tails hold 25 % > 2.5 % -> [0, 1].
+  auto [lo, hi] = bench::bootstrap_mean_interval(V{{0}, {1}});
+  EXPECT_EQ(lo, 0.0);
+  EXPECT_EQ(hi, 1.0);
+  // {1}, {2}, {3}: the mean is 1 (or 3) only if all three draws are: 1/27 = 3.7 % > 2.5 % -> [1,
+  // 3].
+  std::tie(lo, hi) = bench::bootstrap_mean_interval(V{{1}, {2}, {3}});
+  EXPECT_EQ(lo, 1.0);
+  EXPECT_EQ(hi, 3.0);
+  // {0}, {0}, {0}, {1}: the mean is k/4, k ~ Binomial(4, 1/4): P(k = 0) = 31.6 %, P(k = 4) =
+  // 0.39 % < 2.5 % but P(k >= 3) = 5.1 % -> [0, 0.75].
+  std::tie(lo, hi) = bench::bootstrap_mean_interval(V{{0}, {0}, {0}, {1}});
+  EXPECT_EQ(lo, 0.0);
+  EXPECT_EQ(hi, 0.75);
+  // Rounds of different sizes pool their values: {1, 1, 1}, {4}: means 1 (AA), 7/4 (AB), 4 (BB).
+  std::tie(lo, hi) = bench::bootstrap_mean_interval(V{{1, 1, 1}, {4}});
+  EXPECT_EQ(lo, 1.0);
+  EXPECT_EQ(hi, 4.0);
+  // One round, or equal rounds: no spread.
+  std::tie(lo, hi) = bench::bootstrap_mean_interval(V{{0.3, 0.5}});
+  EXPECT_DOUBLE_EQ(lo, 0.4);
+  EXPECT_DOUBLE_EQ(hi, 0.4);
+  std::tie(lo, hi) = bench::bootstrap_mean_interval(V{});
+  EXPECT_EQ(lo, 0.0);
+  EXPECT_EQ(hi, 0.0);
+  // Ten rounds 0..9: the interval holds the mean 4.5, lies inside [0, 9], and is the same every
+  // time (a fixed generator: the same log gives the same table).
+  V ten;
+  for (int i = 0; i < 10; ++i) ten.push_back({double(i)});
+  const auto a = bench::bootstrap_mean_interval(ten), b = bench::bootstrap_mean_interval(ten);
+  EXPECT_EQ(a, b);
+  EXPECT_LT(a.first, 4.5);
+  EXPECT_GT(a.second, 4.5);
+  EXPECT_GT(a.first, 1.5);  // the mean of 10 draws rarely strays 3 below the centre
+  EXPECT_LT(a.second, 7.5);
 }
 
 // The one schema: every record of every committed log (results/: Table 2, the oracle runs with

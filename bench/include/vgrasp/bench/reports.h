@@ -16,8 +16,10 @@ struct StageSummary {
   StageSpec stage;
   int rounds = 0, trials = 0, attempts = 0, removed = 0, planning_failures = 0, placed = 0;
   int detections = 0, no_grasp = 0;
-  int faults = 0;                          // backend faults (hardware): each ended its round early
-  double completeness = 0;                 // mean over rounds
+  int faults = 0;           // backend faults (hardware): each ended its round early
+  double completeness = 0;  // mean over rounds
+  // Per round, for the bootstrap intervals (intervals.h): its completeness, its detections' times.
+  std::vector<std::vector<double>> completeness_by_round, seconds_by_round;
   double seconds_detection = 0;            // mean calculation time per detection (from timings)
   double seconds_execution = 0;            // mean robot time per attempt
   long candidates = 0, after_filters = 0;  // summed over detections
