@@ -62,6 +62,13 @@ vgrasp_test(test_experiment sim/test_experiment.cc)
 vgrasp_test(test_user_objects sim/test_user_objects.cc)
 target_compile_definitions(test_user_objects PRIVATE VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
 add_dependencies(test_user_objects vgrasp)
+# Progress lines on a pseudo-terminal and in logs (runs the command line through `script`).
+add_executable(test_progress sim/test_progress.cc)
+target_link_libraries(test_progress PRIVATE GTest::gtest_main vgrasp_bench)
+target_compile_definitions(test_progress PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}"
+                                                 VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
+add_dependencies(test_progress vgrasp)
+gtest_discover_tests(test_progress DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
 # Slurm job arrays on a real single-node Slurm started by the suite (tools/slurm_cluster.sh).
 add_executable(test_slurm sim/test_slurm.cc)
 target_link_libraries(test_slurm PRIVATE GTest::gtest_main vgrasp_core)

@@ -7,7 +7,9 @@
 # clearance tests (--clearance), the candidates the shipped classifier was trained on.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./tools/build.sh release >/dev/null
+# The build shows its progress (one updating line on a terminal; ninja's lines in a log).
+echo "run.sh: setting up and building (a first build takes ~4 minutes on 2 cores)"
+./tools/build.sh release
 out=out/quickstart
 rm -rf "$out"  # a fresh run each time (an experiment resumes from its folder otherwise)
 ./build/release/tools/vgrasp experiment --backgrounds steps --cameras 1 --detectors vcloud,gpd \

@@ -7,7 +7,7 @@
 # candidates the shipped classifier was trained on (models/classifier/README.md, issue 13).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./tools/build.sh release >/dev/null
+./tools/build.sh release
 out=${OUT:-results/table2}
 start=$(date +%s)
 ./build/release/tools/vgrasp experiment --full --clearance --jobs 2 --out "$out" "$@"

@@ -146,6 +146,45 @@ std::string round_file_problem(const std::string& f, const StageSpec& s, int k) 
   return "";
 }
 
+// Trials and successes so far in the rounds this run has written (the progress line's detail),
+// read from the round files as they appear: the parent of worker processes sees only ticks.
+class RunningCounts {
+ public:
+  RunningCounts(const std::string& out, const std::vector<std::pair<StageSpec, int>>& todo)
+      : out_(out), todo_(todo), seen_(todo.size(), false) {}
+  std::string update() {
+    for (size_t i = 0; i < todo_.size(); ++i) {
+      if (seen_[i]) continue;
+      const std::string f = round_file(out_, todo_[i].first, todo_[i].second);
+      std::ifstream in(f);
+      if (!in) continue;
+      seen_[i] = true;
+      std::string line;
+      int ln = 0;
+      try {
+        while (std::getline(in, line) && line != "#timings") {
+          const TrialRecord r = trial_record_from_json(line, f, ++ln);
+          if (r.event == TrialEvent::Round || r.event == TrialEvent::Fault) continue;
+          trials_ += r.trial_over;
+          attempts_ += r.event == TrialEvent::Attempt;
+          successes_ += r.event == TrialEvent::Attempt && r.success;
+        }
+      } catch (const Error&) {  // the merge reports a bad file; the progress line just skips it
+      }
+    }
+    char b[96];
+    std::snprintf(b, sizeof b, "%d trials, %d of %d attempts succeeded (%.0f %%)", trials_,
+                  successes_, attempts_, attempts_ ? 100.0 * successes_ / attempts_ : 0.0);
+    return b;
+  }
+
+ private:
+  std::string out_;
+  std::vector<std::pair<StageSpec, int>> todo_;
+  std::vector<bool> seen_;
+  int trials_ = 0, attempts_ = 0, successes_ = 0;
+};
+
 // Runs the listed tasks in this process, each round written atomically as soon as it is done.
 void run_tasks(const std::vector<std::pair<StageSpec, int>>& tasks, const ExperimentParams& p,
                const DetectorSourceFactory& dets, const RoundSourceFactory& factory,
@@ -430,9 +469,10 @@ int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams&
         part.tasks > 1 ? "experiment task " + std::to_string(part.task) + ": round"
                        : "experiment: round",
         total - static_cast<int>(todo.size()), total, p.progress && !part.merge_only);
+    RunningCounts counts(out, todo);
     const int jobs = std::min<int>(p.jobs, static_cast<int>(todo.size()));
     if (jobs <= 1) {
-      run_tasks(todo, p, ds, factory, out, [&] { progress.step(); });
+      run_tasks(todo, p, ds, factory, out, [&] { progress.step(counts.update()); });
     } else {
       // Rounds dealt round-robin, so each worker gets a mix of stages.
       const bool ok = run_worker_processes(
@@ -443,7 +483,7 @@ int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams&
               mine.push_back(todo[i]);
             run_tasks(mine, p, ds, factory, out, tick);
           },
-          [&] { progress.step(); });
+          [&] { progress.step(counts.update()); });
       if (!ok)
         throw Error(
             "experiment: a worker failed (see its message above); finished rounds are kept in " +

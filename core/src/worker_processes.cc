@@ -5,32 +5,61 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <exception>
+#include <string>
 #include <vector>
 
 #include "vgrasp/core/error.h"
 
 namespace vgrasp {
 
+namespace {
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+std::string duration(double s) {
+  char b[32];
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 3600)
+    std::snprintf(b, sizeof b, "%ldh%02ldm", t / 3600, (t / 60) % 60);
+  else
+    std::snprintf(b, sizeof b, "%ldm%02lds", t / 60, t % 60);
+  return b;
+}
+}  // namespace
+
 ProgressLine::ProgressLine(std::string what, int done, int total, bool enabled, int every)
     : what_(std::move(what)),
       done_(done),
       total_(total),
       every_(every < 1 ? 1 : every),
+      first_done_(done),
       enabled_(enabled),
-      tty_(enabled && isatty(2)) {}
+      tty_(enabled && isatty(2)),
+      t0_(now_seconds()) {}
 
 ProgressLine::~ProgressLine() {
-  if (tty_ && done_ > 0) std::fprintf(stderr, "\n");
+  if (tty_ && done_ > first_done_) std::fprintf(stderr, "\n");
 }
 
-void ProgressLine::step() {
+std::string ProgressLine::line(const std::string& detail) const {
+  const double elapsed = now_seconds() - t0_;
+  std::string l = what_ + " " + std::to_string(done_) + "/" + std::to_string(total_);
+  if (!detail.empty()) l += "  " + detail;
+  l += "  elapsed " + duration(elapsed);
+  const int made = done_ - first_done_;
+  if (made > 0 && done_ < total_) l += "  ETA " + duration(elapsed / made * (total_ - done_));
+  return l;
+}
+
+void ProgressLine::step(const std::string& detail) {
   ++done_;
   if (tty_)
-    std::fprintf(stderr, "\r%s %d/%d", what_.c_str(), done_, total_);
+    std::fprintf(stderr, "\r%s\x1b[K", line(detail).c_str());  // clear the rest of the old line
   else if (enabled_ && (done_ % every_ == 0 || done_ == total_))
-    std::fprintf(stderr, "%s %d/%d\n", what_.c_str(), done_, total_);
+    std::fprintf(stderr, "%s\n", line(detail).c_str());
 }
 
 bool run_worker_processes(int jobs, const std::string& what, const WorkerBody& work,

@@ -8,20 +8,25 @@
 
 namespace vgrasp {
 
-// A progress line "<what>: <unit> k/n" on stderr: rewritten in place on a terminal, and every
-// `every`-th step (and the last) as its own line otherwise, so log files stay short.
+// A progress line on stderr: "<what> k/n  <detail>  elapsed 1m05s  ETA 2m10s" — rewritten in place
+// on a terminal (one line that updates), and every `every`-th step (and the last) as a line of its
+// own otherwise (CI logs stay short and readable). The ETA extrapolates the steps made by this
+// process (not those found done). `detail` is the caller's running summary (trials, success).
 class ProgressLine {
  public:
   ProgressLine(std::string what, int done, int total, bool enabled, int every = 1);
   ~ProgressLine();  // ends the terminal line
   ProgressLine(const ProgressLine&) = delete;
   ProgressLine& operator=(const ProgressLine&) = delete;
-  void step();
+  void step(const std::string& detail = "");
+  // The line as it would be printed now (without "\r" or the newline).
+  std::string line(const std::string& detail) const;
 
  private:
   std::string what_;
-  int done_, total_, every_;
+  int done_, total_, every_, first_done_;
   bool enabled_, tty_;
+  double t0_;  // seconds, steady clock
 };
 
 // Runs work(j, tick) for j = 0..jobs-1, each in its own forked process; every tick() a worker makes
