@@ -36,7 +36,7 @@ env -u LD_PRELOAD munged -f --key-file="$dir/munge/munge.key" --socket="$dir/mun
   --pid-file="$dir/munge/munged.pid" --log-file="$dir/munge/munged.log" \
   --seed-file="$dir/munge/munged.seed"
 free_port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
-host=$(hostname -s)
+host=$(uname -n | cut -d. -f1)  # what slurmd calls this node
 user=$(id -un)
 cat > "$conf" <<CONF
 # Written by tools/slurm_cluster.sh: a single-node cluster in $dir
