@@ -175,6 +175,7 @@ struct ExternalDetector::Impl {
   }
 
   void start() {
+    observations = 0;  // ids count this process's observations (docs/external_detector.md)
     int sv[2];
     if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0)
       throw Error(who() + ": cannot create its socket: " + std::strerror(errno));

@@ -215,6 +215,9 @@ TEST_F(ExternalDetectorTest, ACrashIsAFaultSayingHowItEndedAndTheNextDetectionRe
                                    marker +
                                    "', 'w').close()\n"
                                    "    os._exit(3)\n"
+                                   "open('" +
+                                   (dir_ / "second_id").string() +
+                                   "', 'w').write(str(obs['id']))\n"
                                    "say({'type': 'grasps', 'id': obs['id'], 'grasps': []})\n"
                                    "for m in msgs: pass\n"),
                            params_, stage());
@@ -224,6 +227,7 @@ TEST_F(ExternalDetectorTest, ACrashIsAFaultSayingHowItEndedAndTheNextDetectionRe
   Detection again;
   EXPECT_NO_THROW(again = detect(d));
   EXPECT_EQ(again.stages.lost_at, "candidates");
+  EXPECT_EQ(test::read_text(dir_ / "second_id"), "0");  // ids count the new process's observations
 }
 
 TEST_F(ExternalDetectorTest, ACommandThatDoesNotStartIsAFault) {
