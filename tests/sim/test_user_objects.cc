@@ -249,6 +249,25 @@ TEST_F(PublishedObjects, ProblemsAreNamedAndTheCheckSaysWhatIsUsed) {
   EXPECT_NE(check.find("0 warning(s)"), std::string::npos) << check;
 }
 
+// The shipped pool through the same check: sizes from pool.yaml by hand (box_long: half extents
+// 50, 15, 15 mm; capsule_long: radius 12, half length 45 mm -> 24 x 24 x 114 mm), and no warning —
+// every object fits the KG-2 in some orientation (models/objects/README.md).
+TEST(ObjectsCheck, TheShippedPoolFitsTheGripperAndItsSizesAreRight) {
+  const fs::path out = fs::temp_directory_path() / ("vgrasp_check_" + std::to_string(::getpid()));
+  const std::string cmd = std::string(VGRASP_BINARY) + " objects check " + kSource +
+                          "/models/objects/pool.yaml > " + out.string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << test::read_text(out);
+  const std::string t = test::read_text(out);
+  fs::remove(out);
+  EXPECT_NE(t.find("34 object(s)"), std::string::npos) << t;
+  const size_t box = t.find("box_long (primitives)"), cap = t.find("capsule_long (primitives)");
+  ASSERT_NE(box, std::string::npos);
+  ASSERT_NE(cap, std::string::npos);
+  EXPECT_EQ(t.find("size      100.0 x 30.0 x 30.0 mm", box), t.find("size", box)) << t;
+  EXPECT_EQ(t.find("size      24.0 x 24.0 x 114.0 mm", cap), t.find("size", cap)) << t;
+  EXPECT_NE(t.find("0 warning(s)"), std::string::npos) << t;
+}
+
 }  // namespace
 
 namespace {

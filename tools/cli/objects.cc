@@ -41,12 +41,20 @@ Eigen::Vector3d extent_of(const world_model::ObjectSpec& s) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
+  using T = world_model::Primitive::Type;
   for (const auto& p : s.parts) {
-    const double r = p.size.maxCoeff() + (p.type == world_model::Primitive::Type::Capsule
-                                              ? p.size.x()
-                                              : 0.0);  // a bounding cube per part
-    lo = lo.cwiseMin(p.T_obj_part.translation() - Eigen::Vector3d::Constant(r));
-    hi = hi.cwiseMax(p.T_obj_part.translation() + Eigen::Vector3d::Constant(r));
+    // The part's own bounding box (MuJoCo's size convention), its 8 corners in the object frame.
+    Eigen::Vector3d h = p.size;
+    if (p.type == T::Sphere) h = Eigen::Vector3d::Constant(p.size.x());
+    if (p.type == T::Cylinder) h = {p.size.x(), p.size.x(), p.size.y()};
+    if (p.type == T::Capsule) h = {p.size.x(), p.size.x(), p.size.y() + p.size.x()};
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d q =
+          p.T_obj_part *
+          Eigen::Vector3d(c & 1 ? h.x() : -h.x(), c & 2 ? h.y() : -h.y(), c & 4 ? h.z() : -h.z());
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
   }
   return lo.x() <= hi.x() ? Eigen::Vector3d(hi - lo) : Eigen::Vector3d::Zero();
 }
