@@ -41,7 +41,9 @@ user=$(id -un)
 cat > "$conf" <<CONF
 # Written by tools/slurm_cluster.sh: a single-node cluster in $dir
 ClusterName=vgrasp
-SlurmctldHost=$host
+# Addresses given, not looked up: a machine whose own name is not in /etc/hosts (a fresh root,
+# a container) still reaches its daemons.
+SlurmctldHost=$host(127.0.0.1)
 AuthType=auth/munge
 CredType=cred/munge
 AuthInfo=socket=$dir/munge/munge.sock
@@ -66,14 +68,20 @@ JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 SwitchType=switch/none
 MinJobAge=300
-NodeName=$host CPUs=$(nproc) State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 NodeHostname=$host CPUs=$(nproc) State=UNKNOWN
 PartitionName=vgrasp Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF=$conf
 # The daemons without the caller's preloads (the sanitize preset preloads Mesa's driver into the
 # tests; the jobs still get the submitter's environment from sbatch).
-env -u LD_PRELOAD slurmctld -c
-env -u LD_PRELOAD slurmd -c
+fail() {
+  echo "slurm_cluster.sh: $1 did not start; its log:" >&2
+  tail -20 "$dir/log/$1.log" >&2 2>/dev/null || true
+  stop
+  exit 1
+}
+env -u LD_PRELOAD slurmctld -c || fail slurmctld
+env -u LD_PRELOAD slurmd -c || fail slurmd
 for i in $(seq 100); do
   if sinfo -h -o %T 2>/dev/null | grep -q idle; then
     echo "export SLURM_CONF=$conf"
