@@ -71,6 +71,12 @@ MinJobAge=300
 NodeName=$host NodeAddr=127.0.0.1 NodeHostname=$host CPUs=$(nproc) State=UNKNOWN
 PartitionName=vgrasp Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 CONF
+# slurmd 22.05 initialises a cgroup plugin even with proctrack/linuxproc and task/none, and its
+# autodetection fails where no cgroup filesystem is mounted (a fresh root, some containers): pin
+# cgroup/v1, which nothing here then uses.
+cat > "$dir/cgroup.conf" <<CGROUP
+CgroupPlugin=cgroup/v1
+CGROUP
 export SLURM_CONF=$conf
 # The daemons without the caller's preloads (the sanitize preset preloads Mesa's driver into the
 # tests; the jobs still get the submitter's environment from sbatch).
