@@ -21,6 +21,7 @@ add_library(vgrasp_core
   src/kinematics.cc
   src/grasp_motion.cc
   src/cost_function.cc
+  src/detection_trace.cc
   src/detector.cc
   src/worker_processes.cc
   src/background.cc

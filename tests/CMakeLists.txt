@@ -69,6 +69,11 @@ target_compile_definitions(test_progress PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOU
                                                  VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
 add_dependencies(test_progress vgrasp)
 gtest_discover_tests(test_progress DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
+# The detection pages (issue 18): the trace, and the pages in Debian's headless Chromium.
+vgrasp_test(test_detection_page sim/test_detection_page.cc)
+target_link_libraries(test_detection_page PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(test_detection_page PRIVATE VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
+add_dependencies(test_detection_page vgrasp)
 # Slurm job arrays on a real single-node Slurm started by the suite (tools/slurm_cluster.sh).
 add_executable(test_slurm sim/test_slurm.cc)
 target_link_libraries(test_slurm PRIVATE GTest::gtest_main vgrasp_core)

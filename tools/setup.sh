@@ -30,6 +30,8 @@ PACKAGES=(
   slurmctld slurmd slurm-client munge
   # the sanitize preset: clang with its sanitizer runtimes (ASan, UBSan) and libFuzzer (tests/fuzz)
   clang libclang-rt-14-dev libfuzzer-14-dev
+  # the detection pages (--html): three.js from Debian, and headless Chromium for their test
+  libjs-three chromium
 )
 
 SUDO=""

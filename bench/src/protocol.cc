@@ -1,6 +1,12 @@
 #include "vgrasp/bench/protocol.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "vgrasp/bench/detection_page.h"
+#include "vgrasp/core/atomic_file.h"
 
 #include "vgrasp/core/enum_names.h"
 #include "vgrasp/core/error.h"
@@ -52,6 +58,9 @@ void ExperimentParams::validate() const {
   if (jobs <= 0 || jobs > 64) throw Error("experiment: jobs must be in 1..64");
   check_scorer_name(scorer);
   if (oracle_k <= 0 || oracle_k > 1000) throw Error("experiment: oracle_k must be in 1..1000");
+  if (!pages.empty() && pages != "all" && pages != "failed" && pages != "list")
+    throw Error("experiment: pages must be all, failed or list, got '" + pages + "'");
+  if (!pages.empty() && pages_dir.empty()) throw Error("experiment: pages need pages_dir");
 }
 
 namespace {
@@ -152,7 +161,9 @@ class RoundPlay {
     Rng rng(seed_, 1000 + 16 * static_cast<uint64_t>(trial) + static_cast<uint64_t>(detection));
     const auto t0 = Clock::now();
     std::unique_ptr<GraspScorer> oracle;
-    const DetectionContext ctx = context(oracle);
+    DetectionContext ctx = context(oracle);
+    DetectionTrace trace;
+    if (page_wanted(trial)) ctx.trace = &trace;
     Detection d;
     try {
       d = det_.detect(obs_.frames, be_.kinematics(), be_.joints(), rng, ctx);
@@ -216,9 +227,39 @@ class RoundPlay {
     }
     rec.objects_in_field = r_.objects_in_field();
     rec.trial_over = trial_over;
+    if (ctx.trace && !trace.cameras.empty()) write_page(rec, trace, d);
     log_.trials.push_back(rec);
     log_.timings.push_back(tim);
     return trial_over ? Step::TrialOver : Step::Again;
+  }
+
+  // A trace is collected for the detections that may get a page ("failed" is known only after
+  // the attempt).
+  bool page_wanted(int trial) const {
+    if (p_.pages.empty()) return false;
+    if (p_.pages != "list") return true;
+    return std::find(p_.page_trials.begin(), p_.page_trials.end(), std::make_pair(round_, trial)) !=
+           p_.page_trials.end();
+  }
+
+  void write_page(const TrialRecord& rec, const DetectionTrace& trace, const Detection& d) {
+    if (p_.pages == "failed" && rec.success) return;
+    char name[96];
+    std::snprintf(name, sizeof name, "round-%03d-trial-%02d-detection-%d.html", round_, rec.trial,
+                  rec.detection);
+    DetectionPage page;
+    page.title = stage_.id() + " · round " + std::to_string(round_) + " (seed " +
+                 std::to_string(seed_) + ") · trial " + std::to_string(rec.trial) +
+                 " · detection " + std::to_string(rec.detection);
+    page.record_json = to_json_line(rec);
+    page.trace = &trace;
+    page.chosen = d.best;
+    page.weights = p_.page_weights;
+    page.detector = stage_.detector_label();
+    page.gripper = p_.page_gripper;
+    const std::filesystem::path dir = std::filesystem::path(p_.pages_dir) / stage_.id();
+    std::filesystem::create_directories(dir);
+    write_file_atomic((dir / name).string(), detection_page_html(page, false, ".."));
   }
 
   static GraspRecord grasp_record(const SelectedGrasp& g) {

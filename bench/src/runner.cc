@@ -1,5 +1,7 @@
 #include "vgrasp/bench/runner.h"
 
+#include "vgrasp/bench/detection_page.h"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -411,6 +413,7 @@ int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams&
   fs::create_directories(fs::path(out) / "running");
   const FolderLock lock(out, part.tasks > 1 && !part.merge_only);
   prepare_locked(stages, p, out, manifest);
+  if (!p.pages.empty() && !part.merge_only) copy_three_js(p.pages_dir);
   // This process's block of the (round, stage) list — round-major, so that each array task holds
   // the same rounds of every stage and the stages' costs (gpd ~4x vcloud per detection) even out
   // over the tasks (docs/issue17/measurements.md); every round found is checked, whoever ran it.

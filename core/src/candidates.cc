@@ -224,7 +224,8 @@ std::vector<GraspCandidate> search_hands(const Sample& sample, int si,
                                          const std::vector<Eigen::Vector3f>& P,
                                          const std::vector<Eigen::Vector3f>& normal,
                                          const PointGrid& grid, const GripperGeometry& g,
-                                         const CandidateParams& p, int& cleared_away) {
+                                         const CandidateParams& p, int& cleared_away,
+                                         std::vector<RejectedPose>* rejected) {
   std::vector<GraspCandidate> out;
   const double half_ap = g.max_aperture / 2;
   const double reach =
@@ -255,13 +256,23 @@ std::vector<GraspCandidate> search_hands(const Sample& sample, int si,
       hand_pts[k] = Eigen::Vector3f(static_cast<float>(c * q.x() + sn * q.y()),
                                     static_cast<float>(-sn * q.x() + c * q.y()), q.z());
     }
-    const std::optional<Placement> pl = place_hand(hand_pts, g, p);
-    if (!pl) continue;
-    const double width = pl->best.y_max - pl->best.y_min;
-    if (width < p.min_width) continue;
-    GraspCandidate gc;
     const Eigen::Vector3d ax = c * (-nrm) + sn * binormal;   // approach
     const Eigen::Vector3d ay = -sn * (-nrm) + c * binormal;  // closing
+    const std::optional<Placement> pl = place_hand(hand_pts, g, p);
+    if (!pl || pl->best.y_max - pl->best.y_min < p.min_width) {
+      if (rejected) {
+        RejectedPose r;
+        r.hand.T_world_hand.linear() << ax, ay, ax.cross(ay);
+        r.hand.T_world_hand.translation() = s.cast<double>() - 0.5 * g.depth * ax;
+        r.hand.sample = s.cast<double>();
+        r.hand.sample_index = si;
+        r.hand.orientation = oi;
+        rejected->push_back(r);
+      }
+      continue;
+    }
+    const double width = pl->best.y_max - pl->best.y_min;
+    GraspCandidate gc;
     gc.antipodal = antipodal(hand_pts, local_index, normal, pl->best, ay, g, p);
     gc.T_world_hand.linear().col(0) = ax;
     gc.T_world_hand.linear().col(1) = ay;
@@ -279,6 +290,7 @@ std::vector<GraspCandidate> search_hands(const Sample& sample, int si,
           (p.max_closing_gap > 0 && hc.closing_gap > p.max_closing_gap) ||
           hc.closing_on_background > 0) {
         ++cleared_away;
+        if (rejected) rejected->push_back({gc, true});
         continue;
       }
     }
@@ -324,10 +336,16 @@ std::vector<GraspCandidate> generate_candidates(const Cloud& cloud, const Occupa
   const int n = static_cast<int>(samples.size());
   std::vector<std::vector<GraspCandidate>> per_sample(static_cast<size_t>(n));
   std::vector<int> cleared_away(static_cast<size_t>(n), 0);
+  std::vector<std::vector<RejectedPose>> rejected(p.rejected ? static_cast<size_t>(n) : 0);
   parallel_for(n, p.threads, [&](int si) {
-    per_sample[si] = search_hands(samples[si], si, P, normal, grid, g, p, cleared_away[si]);
+    per_sample[si] = search_hands(samples[si], si, P, normal, grid, g, p, cleared_away[si],
+                                  p.rejected ? &rejected[si] : nullptr);
   });
   for (auto& v : per_sample) out.insert(out.end(), v.begin(), v.end());
+  if (p.rejected) {
+    p.rejected->clear();
+    for (auto& v : rejected) p.rejected->insert(p.rejected->end(), v.begin(), v.end());
+  }
   st.frames_estimated = n;
   st.hands_evaluated = n * p.num_orientations;
   for (int k : cleared_away) st.clearance_rejected += k;

@@ -45,6 +45,14 @@ Detector::Detector(DetectorKind kind, const DetectorParams& p, const GraspScorer
 
 namespace {
 
+// A trace's record of where one candidate ended in steps VI-VII (pose index = sample x
+// orientation), with its score when it was scored.
+struct FateMark {
+  size_t pose;
+  CandidateFate fate;
+  float score;
+};
+
 // Step VII's feasibility of one grasp (Selection::feasible).
 std::optional<GraspIk> feasible_grasp(const GraspCandidate& c, const Kinematics& kin,
                                       const JointVector& current, const DetectorParams& p) {
@@ -76,6 +84,9 @@ class Selection {
         out_(out),
         st_(out.stages),
         t0_(t0) {}
+
+  // Where each candidate that reached step VI ended (the detection trace); later marks win.
+  void trace_into(std::vector<FateMark>* fates) { fates_ = fates; }
 
   Detection finish(const char* lost) {
     st_.lost_at = lost;
@@ -136,6 +147,7 @@ class Selection {
     ScorerStats ss;
     const std::vector<float> scores = scorer_.score(res_.survivors, res_, &ss);
     note_scoring(ss, seconds_since(t));
+    mark_scores(res_.survivors, scores, ss.scored);
     std::vector<GraspCandidate> good;
     for (size_t i = 0; i < res_.survivors.size(); ++i)
       if (scores[i] > 0.f) {
@@ -195,7 +207,28 @@ class Selection {
       if (all[i]) {
         ok.push_back(cs[i]);
         iks.push_back(*all[i]);
+      } else {
+        mark(cs[i], CandidateFate::Unreachable);
       }
+  }
+
+  void mark(const GraspCandidate& c, CandidateFate f, float score = NAN) const {
+    if (fates_)
+      fates_->push_back({static_cast<size_t>(c.sample_index) *
+                                 static_cast<size_t>(p_.perception.candidates.num_orientations) +
+                             static_cast<size_t>(c.orientation),
+                         f, score});
+  }
+
+  // Step VI's verdict on the candidates `scores` belongs to (the first `scored` were looked at).
+  void mark_scores(const std::vector<GraspCandidate>& c, const std::vector<float>& scores,
+                   int scored) const {
+    for (size_t i = 0; i < c.size(); ++i)
+      if (static_cast<int>(i) >= scored && scorer_.max_positives() > 0)
+        mark(c[i], CandidateFate::NotScored);
+      else
+        mark(c[i], scores[i] > 0.f ? CandidateFate::NotChosen : CandidateFate::Classifier,
+             scores[i]);
   }
 
   // The detector's ranking values of reachable candidates (eq. 2 for vcloud, the thesis
@@ -235,6 +268,7 @@ class Selection {
     s.value = value;
     s.terms = terms;
     out_.best = s;
+    mark(c, CandidateFate::Chosen);
   }
 
   void note_scoring(const ScorerStats& ss, double seconds) {
@@ -259,7 +293,10 @@ class Selection {
                      [&](size_t a, size_t b) { return good[a].score > good[b].score; });
     for (size_t i : order) {
       const auto ik = feasible(good[i]);
-      if (!ik) continue;
+      if (!ik) {
+        mark(good[i], CandidateFate::Unreachable);
+        continue;
+      }
       ++st_.reachable;
       select(good[i], *ik, good[i].score, {good[i].visibility, good[i].score, 0, 0});
       break;
@@ -274,6 +311,7 @@ class Selection {
     ScorerStats ss;
     const std::vector<float> scores = scorer_.score(c, res_, &ss);
     note_scoring(ss, seconds_since(t));
+    mark_scores(c, scores, ss.scored);
     t = Clock::now();
     std::vector<GraspCandidate> good;
     std::vector<GraspIk> good_iks;
@@ -300,7 +338,18 @@ class Selection {
   Detection& out_;
   DetectionStages& st_;
   const Clock::time_point t0_;
+  std::vector<FateMark>* fates_ = nullptr;
 };
+
+// The selection's dispatch of Detector::detect (steps VI-VII, or where the last candidate went).
+Detection select_grasp(Selection& sel, const PerceptionResult& res, const GraspScorer& scorer,
+                       DetectorKind kind, const DetectorParams& p) {
+  if (res.candidates.empty()) return sel.finish("candidates");
+  if (res.survivors.empty()) return sel.finish("visibility filters");
+  if (scorer.max_positives() > 0) return sel.costly_scorer_first();
+  if (p.reachability_first && kind != DetectorKind::Gpd) return sel.reachability_first();
+  return sel.paper_order();
+}
 
 }  // namespace
 
@@ -315,6 +364,7 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
   // Steps I-V.
   PerceptionParams pp = p_.perception;
   pp.candidates.background = ctx.background;
+  if (ctx.trace) pp.candidates.rejected = &ctx.trace->rejected;
   const PerceptionResult res = perceive(frames, pp, rng);
   out.perception = res.report;
   st.seconds_perception = seconds_since(t0);
@@ -330,11 +380,19 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
   st.after_filters = static_cast<int>(res.survivors.size());
   // Steps VI-VII.
   Selection sel(kind_, p_, kin, current, scorer, res, out, t0);
-  if (res.candidates.empty()) return sel.finish("candidates");
-  if (res.survivors.empty()) return sel.finish("visibility filters");
-  if (scorer.max_positives() > 0) return sel.costly_scorer_first();
-  if (p_.reachability_first && kind_ != DetectorKind::Gpd) return sel.reachability_first();
-  return sel.paper_order();
+  std::vector<FateMark> fates;
+  if (ctx.trace) sel.trace_into(&fates);
+  Detection d = select_grasp(sel, res, scorer, kind_, p_);
+  if (ctx.trace) {
+    // After the detection's clock stopped: the trace's copies and re-tests are not its time.
+    trace_perception(frames, pp, res, *ctx.trace);
+    for (const FateMark& m : fates) {
+      TracedPose& tp = ctx.trace->poses.at(m.pose);
+      tp.fate = m.fate;
+      if (!std::isnan(m.score)) tp.score = m.score;
+    }
+  }
+  return d;
 }
 
 std::optional<SelectedGrasp> first_feasible(const std::vector<GraspCandidate>& ranked,

@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <tuple>
 
 #include "command.h"
 #include "slurm.h"
 #include "user_detectors.h"
+#include "vgrasp/bench/detection_page.h"
 #include "vgrasp/bench/experiment.h"
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/error.h"
@@ -105,6 +107,26 @@ bench::ExperimentParams experiment_params(const Options& o) {
   p.scorer = o.text("--scorer").value_or("onnx");
   p.oracle_k = static_cast<int>(o.integer("--oracle-k", 1, 1000).value_or(1));
   p.validate();
+  // Pages are checked again once --out gives their folder (run()).
+  if (const auto h = o.text("--html")) {
+    if (*h == "all" || *h == "failed") {
+      p.pages = *h;
+    } else {
+      p.pages = "list";
+      std::string item;
+      std::istringstream in(*h);
+      while (std::getline(in, item, ',')) {
+        int r = -1, t = -1;
+        char end = 0;
+        if (std::sscanf(item.c_str(), "%d:%d%c", &r, &t, &end) != 2 || r < 0 || t < 0)
+          throw Error(
+              "--html: expected all, failed or ROUND:TRIAL[,ROUND:TRIAL...] (from 0, as "
+              "the trial log counts), got '" +
+              item + "'");
+        p.page_trials.emplace_back(r, t);
+      }
+    }
+  }
   return p;
 }
 
@@ -132,7 +154,7 @@ sim::RunConfig run_config(const Options& o) {
 int run(const Options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   // Everything is checked before the first trial runs.
-  const bench::ExperimentParams p = experiment_params(o);
+  bench::ExperimentParams p = experiment_params(o);
   const Stages lists = stage_lists(o);
   const sim::RunConfig rc = run_config(o);
   const std::string backend = o.text("--backend").value_or("sim");
@@ -268,6 +290,12 @@ int run(const Options& o) {
                    out.c_str(), chosen.c_str());
     out = chosen;
   }
+  if (!p.pages.empty()) {
+    p.pages_dir = (fs::absolute(out) / "html").lexically_normal().string();
+    p.page_weights = rc.detector.weights;
+    p.page_gripper = rc.detector.perception.gripper;
+    p.validate();
+  }
   bench::RunPart part;
   if (const auto t = o.text("--task")) {
     std::tie(part.task, part.tasks) = parse_task(*t);
@@ -300,6 +328,11 @@ int run(const Options& o) {
     return 0;
   }
   write_tables(out);
+  if (!p.pages.empty()) {
+    bench::write_index_page(out);
+    std::printf("pages: %s/index.html (Table 2, figures, a page per detection under html/)\n",
+                out.c_str());
+  }
   std::printf(
       "\n%d stage(s) x %d round(s), protocol %s, seeds %llu..%llu; %d round(s) run now, the "
       "rest from the log; %.0f s\nwrote %s/{trials.jsonl, timings.jsonl, table2.md, "
@@ -312,7 +345,13 @@ int run(const Options& o) {
 }
 
 int run_table2(const Options& o) {
-  write_tables(o.text("--out").value_or("results/experiment"));
+  const std::string out = o.text("--out").value_or("results/experiment");
+  write_tables(out);
+  // The index follows the tables (and the figures plot_results.py has drawn since).
+  if (o.flag("--html") || fs::is_directory(fs::path(out) / "html")) {
+    bench::write_index_page(out);
+    std::printf("wrote %s/index.html\n", out.c_str());
+  }
   return 0;
 }
 
@@ -370,6 +409,11 @@ const Command& experiment_command() {
         "free KG-2 on a copy of the round, labelling in the detector's ranking until K pass);\n"
         "in every record (default onnx)"},
        {"--oracle-k", "K", "oracle-physics: positives to find per detection (default 1)"},
+       {"--html", "WHICH",
+        "a 3D page per detection (what the cameras saw, the map, all N poses by the stage\n"
+        "that removed them, the chosen grasp, the outcome) under OUT/html, and OUT/index.html:\n"
+        "all, failed (no grasp, planning failures, failed attempts), or ROUND:TRIAL,... (from\n"
+        "0, as the log counts); ~1.5 MB each; not part of the log or the manifest"},
        {"--diagnose", nullptr,
         "label every executed grasp with the free hand and GPD's geometric test on the\n"
         "ground truth (logged as label_physics / label_geometric; ~0.5 s each)"},
@@ -400,7 +444,10 @@ const Command& table2_command() {
   static const Command c = {
       "table2",
       "Table 2 recomputed from an experiment folder's logs (--out DIR)",
-      {{"--out", "DIR", "the experiment folder (default results/experiment)"}},
+      {{"--out", "DIR", "the experiment folder (default results/experiment)"},
+       {"--html", nullptr,
+        "also write DIR/index.html (Table 2, Figs. 15-17, links to the detection pages);\n"
+        "done anyway when DIR/html exists"}},
       "",
       run_table2};
   return c;

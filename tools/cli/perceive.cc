@@ -5,8 +5,10 @@
 #include <filesystem>
 
 #include "command.h"
+#include "vgrasp/bench/detection_page.h"
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/completeness.h"
+#include "vgrasp/core/detection_trace.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/pcd_io.h"
 #include "vgrasp/core/perception.h"
@@ -123,8 +125,23 @@ int run_perceive(const Options& o) {
   const bench::Observation obs = backend.observe();
   const Completeness P = scene_completeness(cfg, pool, seed, obs.frames, egl, 0.2);
   Rng rng(seed, 7);
+  const auto html = o.text("--html");
+  DetectionTrace trace;
+  if (html) pp.candidates.rejected = &trace.rejected;
   const PerceptionResult res = perceive(obs.frames, pp, rng);
   print_report(cfg, seed, reference, P, pp, res.report);
+  std::string page;
+  if (html) {  // built before anything is written: a missing three.js leaves no half output
+    trace_perception(obs.frames, pp, res, trace);
+    bench::DetectionPage dp;
+    dp.title = "perceive · " + cfg.name + " · seed " + std::to_string(seed) + " · " +
+               std::to_string(cfg.cameras.size()) + " camera(s) · " +
+               (reference ? "reference (no v-cloud filters)" : "v-cloud filters");
+    dp.trace = &trace;
+    dp.detector = reference ? "gpd" : "vcloud";
+    dp.gripper = pp.gripper;
+    page = bench::detection_page_html(dp, true);
+  }
   StagedFolder staged(out);  // written whole or not at all
   write_pictures(staged.path(), res, pp.gripper);
   staged.commit();
@@ -132,6 +149,10 @@ int run_perceive(const Options& o) {
       "wrote %s/{map.bt, mapped_cloud.pcd, mapped_vcloud.pcd, fig4_vcloud.png, "
       "fig9_keypoints*.png, fig10_grasp_images*.png}\n",
       out.c_str());
+  if (html) {
+    write_file_atomic(*html, page);
+    std::printf("wrote %s (steps I-V in 3D; open it in a browser, offline)\n", html->c_str());
+  }
   return 0;
 }
 
@@ -206,6 +227,10 @@ const Command& perceive_command() {
     k.options.push_back(
         {"--reference", nullptr, "no v-cloud filters (the reference method's set)"});
     k.options.push_back(config_option());
+    k.options.push_back({"--html", "FILE",
+                         "also a self-contained 3D page of steps I-V (three.js inlined): the "
+                         "cloud,\nthe map, unseen space, the frusta, all N poses by the stage "
+                         "that removed them"});
     return k;
   }();
   return c;

@@ -47,6 +47,15 @@ struct ExperimentParams {
   // rebuilt at every detection (Round::oracle; core/grasp_scorer.h). Recorded in every record.
   std::string scorer = "onnx";
   int oracle_k = 1;  // oracle-physics: candidates labelled in the detector's ranking until K pass
+  // Detection pages (detection_page.h): an output beside the log, which does not depend on them
+  // (nor does the manifest). Which detections get one: "" none, "all", "failed" (no grasp, a
+  // planning failure or a failed attempt), or "list": the (round, trial) pairs of `page_trials`
+  // (round from 0, trial from 0, as the records count them).
+  std::string pages;
+  std::vector<std::pair<int, int>> page_trials;
+  std::string pages_dir;         // pages go to pages_dir/<stage id>/, three.js in pages_dir
+  CostWeights page_weights;      // shown beside eq. 2's terms: the detectors' weights
+  GripperGeometry page_gripper;  // the KG-2 shape drawn at the chosen grasp
   void validate() const;
 };
 

@@ -42,6 +42,8 @@ struct GraspCandidate {
   }
 };
 
+struct RejectedPose;  // below
+
 struct CandidateParams {
   // paper §4.1: "we set the number of grasp candidates (N) equal to 2,000" — hand poses evaluated
   // (see the file comment). Samples = N / num_orientations; samples are drawn until that many have
@@ -61,6 +63,8 @@ struct CandidateParams {
   // Samples on the background are skipped when set (background.h; not owned; an extension of
   // GPD's table-plane rule to the steps and pillars, off by default as in the paper).
   const class BackgroundModel* background = nullptr;
+  // When set, receives the poses that gave no candidate (the detection pages; not owned).
+  std::vector<RejectedPose>* rejected = nullptr;
   // Issue 13's tests of the approach and the closing region (hand_clearance.h), all off by
   // default: GPD and the paper test the final pose only.
   double approach_sweep = 0.0;   // m: the open hand swept back this far (the pre-grasp distance)
@@ -98,6 +102,14 @@ struct CandidateParams {
     v.number("antipodal_band", s.antipodal_band, 0.0, 0.05, "m");
     v.integer("antipodal_min_points", s.antipodal_min_points, 1, 1000, "");
   }
+};
+
+// A hand pose step IV evaluated and rejected: by the collision / closing-region tests (drawn where
+// the search started: no sideways shift, the fingers' mid-length on the sample), or by issue 13's
+// clearance tests (the hand as placed).
+struct RejectedPose {
+  GraspCandidate hand;
+  bool clearance = false;
 };
 
 struct CandidateStats {

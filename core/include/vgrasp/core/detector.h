@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "vgrasp/core/cost_function.h"
+#include "vgrasp/core/detection_trace.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/grasp_motion.h"
 #include "vgrasp/core/grasp_scorer.h"
@@ -102,6 +103,9 @@ struct DetectionContext {
   // Replaces the detector's own scorer for this detection (an oracle built from the current
   // ground truth; grasp_scorer.h).
   const GraspScorer* scorer = nullptr;
+  // When set, receives what the detection saw and the stage that removed each pose
+  // (detection_trace.h); the detection is the same without it.
+  DetectionTrace* trace = nullptr;
 };
 
 // What an experiment needs of a detector (tests script one; Detector is the real one).
