@@ -170,7 +170,8 @@
     var rec = D.record, outcomeClass = 'none', outcomeText = 'no attempt';
     if (rec && rec.event === 'attempt') {
       outcomeClass = rec.success ? 'success' : 'failure';
-      outcomeText = (rec.success ? 'success' : 'failed') + (rec.outcome ? ': ' + rec.outcome : '');
+      outcomeText = rec.success ? 'success: the object is in the box'
+                                : 'failed' + (rec.outcome ? ': ' + rec.outcome : '');
     } else if (rec && rec.event) {
       outcomeText = rec.event + (rec.lost_at ? ' (lost at ' + rec.lost_at + ')' : '') +
                     (rec.outcome ? ': ' + rec.outcome : '');

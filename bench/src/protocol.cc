@@ -177,7 +177,7 @@ class RoundPlay {
     tim.round = round_;
     tim.trial = trial;
     tim.detection = detection;
-    tim.seconds_detection = seconds_since(t0);
+    tim.seconds_detection = seconds_since(t0) - trace.seconds;  // a page's trace is not its time
     tim.seconds_perception = d.stages.seconds_perception;
     tim.seconds_images = d.stages.seconds_images;
     tim.seconds_classifier = d.stages.seconds_classifier;

@@ -385,12 +385,14 @@ Detection Detector::detect(const std::vector<Frame>& frames, const Kinematics& k
   Detection d = select_grasp(sel, res, scorer, kind_, p_);
   if (ctx.trace) {
     // After the detection's clock stopped: the trace's copies and re-tests are not its time.
+    const auto tt = Clock::now();
     trace_perception(frames, pp, res, *ctx.trace);
     for (const FateMark& m : fates) {
       TracedPose& tp = ctx.trace->poses.at(m.pose);
       tp.fate = m.fate;
       if (!std::isnan(m.score)) tp.score = m.score;
     }
+    ctx.trace->seconds = seconds_since(tt);
   }
   return d;
 }

@@ -399,3 +399,17 @@ TEST(DetectionPage, WithoutThreeJsNothingIsWrittenAndTheErrorNamesThePackage) {
   EXPECT_FALSE(fs::exists(out / "files"));
   fs::remove_all(out);
 }
+
+TEST(DetectionPage, ABadSelectionIsOneClearErrorBeforeAnyTrial) {
+  const fs::path out = fs::temp_directory_path() / ("vgrasp-badhtml-" + std::to_string(getpid()));
+  fs::remove_all(out);
+  for (const char* bad : {"some", "1:x", "-1:0", "1:2:3"}) {
+    const Shell run =
+        shell(std::string(VGRASP_BINARY) + " experiment --rounds 1 --trials 1 --html '" + bad +
+              "' --out " + out.string());
+    EXPECT_EQ(run.status, 1) << bad << ": " << run.out;
+    EXPECT_NE(run.out.find("--html: expected all, failed or ROUND:TRIAL"), std::string::npos)
+        << bad << ": " << run.out;
+    EXPECT_FALSE(fs::exists(out)) << bad;
+  }
+}

@@ -64,6 +64,8 @@ struct DetectionTrace {
   std::vector<TracedPose> poses;  // every pose of step IV, indexed sample x orientation
   int num_orientations = 1;
   bool filters_applied = true;  // the v-cloud filters ran (vcloud); not for gpd
+  // Wall time spent collecting the trace, for timings that must not include it.
+  double seconds = 0;
   // Step IV's rejected poses (CandidateParams::rejected points here while perceive() runs).
   std::vector<RejectedPose> rejected;
 
