@@ -1,7 +1,5 @@
 #include "vgrasp/bench/runner.h"
 
-#include "vgrasp/bench/detection_page.h"
-
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -15,6 +13,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "vgrasp/bench/detection_page.h"
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/classifier.h"
 #include "vgrasp/core/error.h"

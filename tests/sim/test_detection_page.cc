@@ -232,11 +232,13 @@ std::string unescape_html(std::string s) {
   return s;
 }
 
-// Headless Chromium (Debian's): the page's DOM after it ran, with a screenshot when asked.
+// Headless Chromium (Debian's): the page's DOM after it ran, with a screenshot when asked. Without
+// the sanitize preset's LD_PRELOAD (Mesa's driver, for leak attribution in our own processes).
 json page_report(const fs::path& page, const fs::path& profile,
                  const std::string& screenshot = "") {
   const std::string base =
-      "timeout 180 chromium --headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader "
+      "timeout 180 env -u LD_PRELOAD chromium --headless --no-sandbox --disable-gpu "
+      "--enable-unsafe-swiftshader "
       "--no-first-run --user-data-dir=" +
       profile.string() + " --window-size=1400,900 ";
   if (!screenshot.empty()) {
