@@ -348,6 +348,16 @@ TEST(DetectionPage, ChromiumShowsEveryPoseUnderTheStageTheTrialRecordCounts) {
   EXPECT_EQ(
       std::distance(std::sregex_iterator(index.begin(), index.end(), link), std::sregex_iterator()),
       pages);
+  // Figs. 15-17 once plot_results.py has drawn them: `table2` rewrites the index (html/ exists).
+  const Shell plot = shell("/usr/bin/python3 " + kRoot + "/tools/plot_results.py " + exp.string());
+  ASSERT_EQ(plot.status, 0) << plot.out;
+  const Shell table = shell(std::string(VGRASP_BINARY) + " table2 --out " + exp.string());
+  ASSERT_EQ(table.status, 0) << table.out;
+  const std::string index2 = read_text(exp / "index.html");
+  for (const char* fig : {"fig15_success.png", "fig16_time.png", "fig17_removed.png"}) {
+    EXPECT_TRUE(fs::exists(exp / fig)) << fig;
+    EXPECT_NE(index2.find(std::string("<img src=\"") + fig + "\""), std::string::npos) << fig;
+  }
   // The pages are an output only: the same run without them gives the same log, byte for byte.
   const fs::path plain = out / "plain";
   const Shell again = shell(std::string(VGRASP_BINARY) +
