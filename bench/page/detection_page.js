@@ -102,8 +102,7 @@
       }
       col.needsUpdate = true;
     }
-    pointsLayer('mapped_cloud', D.layers.mapped_cloud, D.resolution,
-                function () { return [0.85, 0.7, 0.45]; }, 1).visible = false;
+    pointsLayer('mapped_cloud', D.layers.mapped_cloud, D.resolution, byHeight, 1).visible = false;
     pointsLayer('mapped_vcloud', D.layers.mapped_vcloud, D.resolution,
                 function () { return [0.45, 0.75, 1.0]; }, 0.25).visible = false;
     pointsLayer('unknown', D.layers.unknown, D.resolution,
@@ -164,6 +163,18 @@
       fateObjs[f] = obj;
       report.poses[f] = g.getAttribute('position').count / 8;
     });
+
+    // One pose's numbers, for a click on its glyph or #pose=K in the address.
+    var scores = new Float32Array(b64(P.score)), vis = new Float32Array(b64(P.visibility));
+    var widths = new Float32Array(b64(P.width));
+    function poseInfo(i) {
+      var num = function (v, d) { return isNaN(v) ? null : Number(v.toFixed(d)); };
+      return { index: i, stage: D.fates[fate[i]], score: num(scores[i], 4),
+               visibility: num(vis[i], 4), width: num(widths[i], 4),
+               sample: Math.floor(i / P.orientations), orientation: i % P.orientations };
+    }
+    for (var k = 0; k < P.n; ++k)
+      if (D.fates[fate[k]] === 'chosen') report.chosen_pose = poseInfo(k);
 
     // The chosen grasp as the KG-2's shape: two fingers (palm face to tips), the palm plate and
     // the wrist cylinder behind it, coloured by the attempt's outcome.
@@ -284,6 +295,41 @@
       panel.appendChild(el('div', { 'class': 'note' },
                            'round ' + rec.round + ', trial ' + rec.trial + ', detection ' +
                            rec.detection + '; ' + rec.objects_in_field + ' object(s) left'));
+    var picked = el('div', { 'class': 'note', id: 'picked' }, 'Click a pose for its numbers.');
+    panel.appendChild(el('h2', {}, 'pose'));
+    panel.appendChild(picked);
+    var marker = new THREE.LineSegments(new THREE.BufferGeometry(),
+                                        new THREE.LineBasicMaterial({ color: 0xff00ff }));
+    scene.add(marker);
+    function pick(i) {
+      var q = poseInfo(i);
+      picked.innerHTML = 'pose ' + i + ' (sample ' + q.sample + ', orientation ' + q.orientation +
+                         '): <b>' + esc(q.stage) + '</b><br>classifier score ' +
+                         fmt(q.score, 3) + ', V_g ' + fmt(q.visibility, 3) + ', width ' +
+                         (q.width ? fmt(1000 * q.width, 1) + ' mm' : '–');
+      var src = fateObjs[q.stage].geometry.getAttribute('position');
+      var j = perFate[q.stage].indexOf(i), pts = [];
+      for (var v = 0; v < 8; ++v) pts.push(new THREE.Vector3().fromBufferAttribute(src, 8 * j + v));
+      marker.geometry.dispose();
+      marker.geometry = new THREE.BufferGeometry().setFromPoints(pts);
+      report.picked = q;
+      render();
+    }
+    var raycaster = new THREE.Raycaster(), down = null;
+    raycaster.params.Line.threshold = 0.002;
+    renderer.domElement.addEventListener('pointerdown', function (e) { down = [e.clientX, e.clientY]; });
+    renderer.domElement.addEventListener('pointerup', function (e) {
+      if (!down || Math.abs(e.clientX - down[0]) + Math.abs(e.clientY - down[1]) > 4) return;
+      var r = renderer.domElement.getBoundingClientRect();
+      raycaster.setFromCamera(new THREE.Vector2((e.clientX - r.left) / r.width * 2 - 1,
+                                                -(e.clientY - r.top) / r.height * 2 + 1), camera);
+      var objs = D.fates.map(function (f) { return fateObjs[f]; })
+                        .filter(function (o) { return o.visible; });
+      var hit = raycaster.intersectObjects(objs)[0];
+      if (!hit) return;
+      var f = D.fates[D.fates.map(function (g) { return fateObjs[g]; }).indexOf(hit.object)];
+      pick(perFate[f][Math.floor(hit.index / 8)]);
+    });
     panel.appendChild(el('div', { 'class': 'note' },
                          'Drag to orbit, scroll to zoom, right-drag to pan. Collision poses are ' +
                          'drawn where the hand search started.'));
@@ -310,6 +356,8 @@
       render();
     });
     render();
+    var m = /pose=([0-9]+)/.exec(window.location.hash);
+    if (m && +m[1] < P.n) pick(+m[1]);
     report.ready = true;
   } catch (e) {
     window.vgraspErrors.push('page: ' + (e && e.stack ? e.stack : e));

@@ -122,6 +122,7 @@ json page_data(const DetectionPage& p) {
     fate.push_back(static_cast<uint8_t>(tp.fate));
   }
   d["poses"] = {{"n", t.poses.size()},
+                {"orientations", t.num_orientations},
                 {"hand", base64(hands.data(), hands.size() * sizeof(float))},
                 {"width", base64(widths.data(), widths.size() * sizeof(float))},
                 {"score", base64(scores.data(), scores.size() * sizeof(float))},

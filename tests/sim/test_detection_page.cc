@@ -234,20 +234,21 @@ std::string unescape_html(std::string s) {
 
 // Headless Chromium (Debian's): the page's DOM after it ran, with a screenshot when asked. Without
 // the sanitize preset's LD_PRELOAD (Mesa's driver, for leak attribution in our own processes).
-json page_report(const fs::path& page, const fs::path& profile,
-                 const std::string& screenshot = "") {
+// `fragment` goes after the file's address ("#pose=12").
+json page_report(const fs::path& page, const fs::path& profile, const std::string& screenshot = "",
+                 const std::string& fragment = "") {
+  const std::string url = "'file://" + fs::absolute(page).string() + fragment + "'";
   const std::string base =
       "timeout 180 env -u LD_PRELOAD chromium --headless --no-sandbox --disable-gpu "
       "--enable-unsafe-swiftshader "
       "--no-first-run --user-data-dir=" +
       profile.string() + " --window-size=1400,900 ";
   if (!screenshot.empty()) {
-    const Shell s = shell(base + "--virtual-time-budget=5000 --screenshot=" + screenshot +
-                          " file://" + fs::absolute(page).string());
+    const Shell s =
+        shell(base + "--virtual-time-budget=5000 --screenshot=" + screenshot + " " + url);
     EXPECT_EQ(s.status, 0) << s.out;
   }
-  const Shell s =
-      shell(base + "--virtual-time-budget=5000 --dump-dom file://" + fs::absolute(page).string());
+  const Shell s = shell(base + "--virtual-time-budget=5000 --dump-dom " + url);
   EXPECT_EQ(s.status, 0) << s.out.substr(0, 2000);
   static const std::regex kReport("<pre id=\"report\" hidden=\"\">([^<]*)</pre>");
   std::smatch m;
@@ -323,6 +324,23 @@ TEST(DetectionPage, ChromiumShowsEveryPoseUnderTheStageTheTrialRecordCounts) {
       EXPECT_EQ(n("reach") + n("not chosen") + n("chosen"), r.classified_good) << where;
     }
     EXPECT_EQ(rep.value("chosen", false), r.event != bench::TrialEvent::NoGrasp) << where;
+    if (r.event != bench::TrialEvent::NoGrasp && r.grasp) {
+      // The pose drawn as chosen carries the record's grasp: its score and width (and V_g for
+      // the v-cloud filters, which compute it).
+      const json& c = rep["chosen_pose"];
+      EXPECT_EQ(c.value("stage", ""), "chosen") << where;
+      EXPECT_NEAR(c.value("score", -9.0), r.grasp->score, 1e-3) << where;
+      EXPECT_NEAR(c.value("width", -9.0), r.grasp->width, 1e-3) << where;
+      if (r.stage.detector == DetectorKind::VCloud)
+        EXPECT_NEAR(c.value("visibility", -9.0), r.grasp->visibility, 1e-3) << where;
+      // #pose=K selects it: the panel names its stage.
+      if (pages == 1) {
+        const json sel =
+            page_report(page, out / "profile", "", "#pose=" + std::to_string(c.value("index", 0)));
+        EXPECT_EQ(sel["picked"].value("stage", ""), "chosen") << where;
+        EXPECT_EQ(sel["picked"].value("index", -1), c.value("index", 0)) << where;
+      }
+    }
     // The point layers: drawn as thinned, a frustum for the one camera.
     for (const char* layer : {"cloud", "mapped_cloud", "mapped_vcloud", "unknown"}) {
       const size_t total = rep["totals"].value(layer, size_t{0});
