@@ -235,7 +235,7 @@ void copy_three_js(const std::string& dir) {
 namespace {
 
 // table2.md's Markdown (lines of text, tables of | cells |) as HTML.
-std::string markdown_tables_html(const std::string& md) {
+std::string markdown_tables_html(const std::string& md, const char* table_class = "") {
   std::istringstream in(md);
   std::string line, out;
   bool in_table = false, head = false;
@@ -262,7 +262,7 @@ std::string markdown_tables_html(const std::string& md) {
           line.find_first_not_of("|-: ") == std::string::npos)
         continue;
       if (!in_table) {
-        out += "<table>\n";
+        out += std::string("<table class=\"") + table_class + "\">\n";
         in_table = head = true;
       }
       out += "<tr>";
@@ -294,21 +294,26 @@ void write_index_page(const std::string& out_dir) {
       html_escape(out.filename().string()) +
       "</title>\n<style>body{font:14px sans-serif;margin:2em;max-width:1400px}"
       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:2px 6px;"
-      "text-align:right}th{background:#eee}img{max-width:32%;margin-right:1%}"
+      "text-align:right}.t2 "
+      "td{white-space:nowrap}th{background:#eee}img{max-width:32%;margin-right:1%}"
       "li{margin:2px 0}.ok{color:#080}.bad{color:#b00}</style>\n</head>\n<body>\n<h1>vgrasp "
       "experiment: " +
       html_escape(out.string()) + "</h1>\n";
   const fs::path md = out / "table2.md";
   if (fs::exists(md))
-    h += markdown_tables_html(read_text(md.string(), "Table 2"));
+    h += markdown_tables_html(read_text(md.string(), "Table 2"), "t2");
   else
     h += "<p>No table2.md yet (the experiment has not finished).</p>\n";
   std::string figs;
   for (const char* f : {"fig15_success.png", "fig16_time.png", "fig17_removed.png"})
-    if (fs::exists(out / f)) figs += std::string("<img src=\"") + f + "\" alt=\"" + f + "\">";
+    if (fs::exists(out / f))
+      figs += std::string("<a href=\"") + f + "\"><img src=\"" + f + "\" alt=\"" + f + "\"></a>";
   h += figs.empty() ? "<p>Figures 15-17: run <code>/usr/bin/python3 tools/plot_results.py " +
                           html_escape(out.string()) + "</code>, then this page again.</p>\n"
                     : "<h2>Figures 15-17</h2>\n<p>" + figs + "</p>\n";
+  if (fs::exists(out / "failures.md"))
+    h += "<h2>Failures</h2>\n" +
+         markdown_tables_html(read_text((out / "failures.md").string(), "failures"));
   // The detections' outcomes, by (stage, round, trial, detection).
   std::map<std::string, const TrialRecord*> by_key;
   std::vector<TrialRecord> recs;

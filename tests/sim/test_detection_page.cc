@@ -360,7 +360,7 @@ TEST(DetectionPage, ChromiumShowsEveryPoseUnderTheStageTheTrialRecordCounts) {
   EXPECT_EQ(png.substr(1, 3), "PNG");
   // The index: Table 2 and a link to every page.
   const std::string index = read_text(exp / "index.html");
-  EXPECT_NE(index.find("<table>"), std::string::npos);
+  EXPECT_NE(index.find("<table class=\"t2\">"), std::string::npos);
   EXPECT_NE(index.find("steps-1cam-vcloud"), std::string::npos);
   std::regex link("href=\"html/[^\"]+\\.html\"");
   EXPECT_EQ(
