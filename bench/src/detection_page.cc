@@ -309,7 +309,8 @@ void write_index_page(const std::string& out_dir) {
     if (fs::exists(out / f))
       figs += std::string("<a href=\"") + f + "\"><img src=\"" + f + "\" alt=\"" + f + "\"></a>";
   h += figs.empty() ? "<p>Figures 15-17: run <code>/usr/bin/python3 tools/plot_results.py " +
-                          html_escape(out.string()) + "</code>, then this page again.</p>\n"
+                          html_escape(out.string()) + "</code>, then <code>vgrasp table2 --out " +
+                          html_escape(out.string()) + "</code> to redraw this page.</p>\n"
                     : "<h2>Figures 15-17</h2>\n<p>" + figs + "</p>\n";
   if (fs::exists(out / "failures.md"))
     h += "<h2>Failures</h2>\n" +
