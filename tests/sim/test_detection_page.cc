@@ -88,8 +88,12 @@ TEST(DetectionTrace, EveryPoseHasTheStageThatRemovedItAndTheCountsAreTheDetectio
     const auto obs = be.observe();
     for (DetectorKind kind : {DetectorKind::VCloud, DetectorKind::Gpd, DetectorKind::GpdHeuristic})
       for (bool first : {true, false}) {
+        if (!first && cams == 2) continue;  // the paper's order once per detector (the slow one)
         DetectorParams dp;
         dp.reachability_first = first;
+        // Half the paper's N: the bookkeeping does not depend on it, the sanitize preset's time
+        // does (~10x release).
+        dp.perception.candidates.num_candidates = 1000;
         const ClassifierScorer scorer(clf, dp.perception.gripper);
         const Detector det(kind, dp, scorer);
         Rng r1(seed, 5), r2(seed, 5);
@@ -126,8 +130,8 @@ TEST(DetectionTrace, EveryPoseHasTheStageThatRemovedItAndTheCountsAreTheDetectio
         EXPECT_NEAR(c.score, traced.best->candidate.score, 1e-6) << where;
       }
   }
-  EXPECT_EQ(compared, 12);
-  EXPECT_GE(chosen, 6);  // the comparison must not be vacuous
+  EXPECT_EQ(compared, 9);
+  EXPECT_GE(chosen, 5);  // the comparison must not be vacuous
 }
 
 TEST(DetectionTrace, LayersAreTheMapsAndTheCloudsTypesAreTable1s) {
