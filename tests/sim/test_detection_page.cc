@@ -335,8 +335,9 @@ TEST(DetectionPage, ChromiumShowsEveryPoseUnderTheStageTheTrialRecordCounts) {
       EXPECT_EQ(c.value("stage", ""), "chosen") << where;
       EXPECT_NEAR(c.value("score", -9.0), r.grasp->score, 1e-3) << where;
       EXPECT_NEAR(c.value("width", -9.0), r.grasp->width, 1e-3) << where;
-      if (r.stage.detector == DetectorKind::VCloud)
+      if (r.stage.detector == DetectorKind::VCloud) {
         EXPECT_NEAR(c.value("visibility", -9.0), r.grasp->visibility, 1e-3) << where;
+      }
       // #pose=K selects it: the panel names its stage.
       if (pages == 1) {
         const json sel =
