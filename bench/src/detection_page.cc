@@ -224,6 +224,11 @@ std::string detection_page_html(const DetectionPage& p, bool inline_three,
   return h;
 }
 
+void check_three_js() {
+  read_text(three_file(), "three.js");
+  read_text(controls_file(), "OrbitControls.js");
+}
+
 void copy_three_js(const std::string& dir) {
   fs::create_directories(dir);
   const std::string three = read_text(three_file(), "three.js");

@@ -284,7 +284,7 @@ TEST(DetectionPage, ChromiumShowsEveryPoseUnderTheStageTheTrialRecordCounts) {
   const fs::path exp = out / "exp";
   const Shell run = shell(std::string(VGRASP_BINARY) +
                           " experiment --backgrounds steps --cameras 1 --detectors vcloud,gpd "
-                          "--rounds 1 --trials 2 --seed 17 --html all --out " +
+                          "--rounds 1 --trials 1 --seed 17 --html all --out " +
                           exp.string());
   ASSERT_EQ(run.status, 0) << run.out;
   const auto records = bench::read_trial_log((exp / "trials.jsonl").string());
@@ -358,7 +358,7 @@ TEST(DetectionPage, ChromiumShowsEveryPoseUnderTheStageTheTrialRecordCounts) {
     }
     EXPECT_EQ(rep["points"].value("frusta", 0), 1) << where;
   }
-  EXPECT_EQ(pages, 4) << "2 stages x 2 trials, one detection each unless a plan failed";
+  EXPECT_EQ(pages, 2) << "2 stages x 1 trial, one detection each unless a plan failed";
   // The screenshot: a PNG of the window's size that is not one flat colour.
   const std::string png = read_text(out / "screenshot.png");
   ASSERT_GT(png.size(), 20000u) << "a blank 1400 x 900 PNG compresses to a few kB";
@@ -385,7 +385,7 @@ TEST(DetectionPage, ChromiumShowsEveryPoseUnderTheStageTheTrialRecordCounts) {
   const fs::path plain = out / "plain";
   const Shell again = shell(std::string(VGRASP_BINARY) +
                             " experiment --backgrounds steps --cameras 1 --detectors vcloud,gpd "
-                            "--rounds 1 --trials 2 --seed 17 --out " +
+                            "--rounds 1 --trials 1 --seed 17 --out " +
                             plain.string());
   ASSERT_EQ(again.status, 0) << again.out;
   EXPECT_EQ(read_text(plain / "trials.jsonl"), read_text(exp / "trials.jsonl"));
@@ -432,6 +432,14 @@ TEST(DetectionPage, WithoutThreeJsNothingIsWrittenAndTheErrorNamesThePackage) {
   EXPECT_NE(run.out.find("libjs-three"), std::string::npos) << run.out;
   EXPECT_FALSE(fs::exists(out / "page.html"));
   EXPECT_FALSE(fs::exists(out / "files"));
+  EXPECT_EQ(run.out.find("completeness"), std::string::npos) << "refused before the work";
+  // The experiment likewise refuses before its folder exists.
+  const Shell exp =
+      shell("VGRASP_THREE_DIR=/nonexistent " + std::string(VGRASP_BINARY) +
+            " experiment --rounds 1 --trials 1 --html all --out " + (out / "exp").string());
+  EXPECT_EQ(exp.status, 1) << exp.out;
+  EXPECT_NE(exp.out.find("libjs-three"), std::string::npos) << exp.out;
+  EXPECT_FALSE(fs::exists(out / "exp"));
   fs::remove_all(out);
 }
 

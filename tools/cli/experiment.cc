@@ -291,6 +291,7 @@ int run(const Options& o) {
     out = chosen;
   }
   if (!p.pages.empty()) {
+    bench::check_three_js();  // before the folder is touched
     p.pages_dir = (fs::absolute(out) / "html").lexically_normal().string();
     p.page_weights = rc.detector.weights;
     p.page_gripper = rc.detector.perception.gripper;

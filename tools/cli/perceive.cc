@@ -107,6 +107,7 @@ void write_pictures(const fs::path& out, const PerceptionResult& res, const Grip
 
 int run_perceive(const Options& o) {
   const uint64_t seed = o.seed("--seed").value_or(1);
+  if (o.text("--html")) bench::check_three_js();  // before the scene is built and observed
   const bool reference = o.flag("--reference");
   const std::string out = o.text("--out").value_or("out/render");
   world_model::SceneConfig cfg =

@@ -46,6 +46,9 @@ struct DetectionPage {
 std::string detection_page_html(const DetectionPage& page, bool inline_three,
                                 const std::string& three_dir = ".");
 
+// Throws as detection_page_html would when three.js cannot be read (to fail before the work).
+void check_three_js();
+
 // Copies three.min.js and OrbitControls.js into `dir` (for pages that load them).
 void copy_three_js(const std::string& dir);
 
