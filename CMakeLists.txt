@@ -58,8 +58,16 @@ find_package(OpenCV 4.6 REQUIRED COMPONENTS aruco calib3d)
 add_subdirectory(hardware)
 add_subdirectory(tools)
 if(VGRASP_BUILD_TESTS)
-  enable_testing()
-  add_subdirectory(tests)
+  # The quick start's main job installs no test packages (tools/setup.sh main): without
+  # GoogleTest the suites are left out, and tools/test.sh, which installs it, configures again.
+  find_package(GTest 1.12 CONFIG)
+  if(GTest_FOUND)
+    enable_testing()
+    add_subdirectory(tests)
+  else()
+    message(STATUS "vgrasp: GoogleTest not installed: the test suites are not built "
+                   "(tools/setup.sh all installs it)")
+  endif()
 endif()
 
 # The rooms' link rules (DESIGN.md §2), from the targets as configured: written for the suite's

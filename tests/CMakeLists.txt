@@ -1,6 +1,16 @@
 find_package(GTest 1.12 REQUIRED CONFIG)
 include(GoogleTest)
 
+# Under the sanitizers (the sanitize preset, which .ci/run runs after the whole release suite)
+# the suites where a memory error in vgrasp's own code can hide: every reader of input (scene,
+# rig, pool and mesh files, configurations, the command line, PCD, ONNX, the external detector's
+# replies), the core (steps I-VII), the protocol and the experiment folder, the depth images
+# (rendering, noise) and the calibration, plus the fuzz targets (tests/fuzz). Not the suites that
+# run the same code again as whole simulated experiments (Slurm, Chromium, the fast paths, kill -9,
+# training data, holding, the ROS end-to-end runs): they pass in the release suite, and under the
+# sanitizers they took 25 of CI's minutes. docs/ci.md has each suite's time in both builds.
+# This file defines those; whole_runs.cmake the others, for the release build only.
+
 # Per-test time limit (s). Under ASan + UBSan + coverage instrumentation the simulation-heavy
 # suites run ~10x slower (FastPaths.ChooseTheSameGrasp...: 54 s release, > 600 s sanitize).
 if(VGRASP_SANITIZE)
@@ -30,23 +40,19 @@ function(vgrasp_core_test name)
 endfunction()
 
 vgrasp_core_test(test_core core/test_atomic_file.cc core/test_background.cc core/test_frame_cloud.cc core/test_point_types.cc core/test_vcloud_map.cc core/test_candidates_filters.cc core/test_classifier.cc core/test_counting.cc core/test_hand_clearance.cc core/test_pcd_pcl.cc)
+# The one test that includes PCL: read_pcd against PCL's writer (tests/core/test_pcd_pcl.cc).
+target_include_directories(test_core PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(test_core PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(test_core PRIVATE pcl_common pcl_io)
 vgrasp_test(test_noise sim/test_depth_noise.cc)
 vgrasp_test(test_robot sim/test_robot_model.cc)
 vgrasp_test(test_world sim/test_world.cc)
 vgrasp_test(test_render sim/test_render.cc)
 vgrasp_test(test_bad_input sim/test_bad_input.cc)
 vgrasp_test(test_ground_truth sim/test_ground_truth.cc)
-vgrasp_test(test_physics_label sim/test_physics_label.cc)
-vgrasp_test(test_oracle sim/test_oracle.cc)
-# Suites that read the HDF5 files back with the real library.
-foreach(t test_training_data test_classifier_end_to_end)
-  vgrasp_test(${t} sim/${t}.cc)
-  target_link_libraries(${t} PRIVATE ${HDF5_C_LIBRARIES})
-  target_include_directories(${t} PRIVATE ${HDF5_C_INCLUDE_DIRS})
-endforeach()
-vgrasp_test(test_arm sim/test_arm.cc)
-vgrasp_test(test_fast_paths sim/test_fast_paths.cc)
-vgrasp_test(test_execution sim/test_execution.cc)
+vgrasp_test(test_run_config sim/test_run_config.cc)
+vgrasp_test(test_calibration hardware/test_calibration.cc)
+target_link_libraries(test_calibration PRIVATE vgrasp_calibration)
 # The bench's suite links the bench alone (scripted backends, no simulator).
 add_executable(test_protocol bench/test_protocol.cc)
 target_link_libraries(test_protocol PRIVATE GTest::gtest_main vgrasp_bench)
@@ -56,85 +62,22 @@ gtest_discover_tests(test_protocol DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGR
 add_executable(test_external_detector bench/test_external_detector.cc)
 target_link_libraries(test_external_detector PRIVATE GTest::gtest_main vgrasp_bench nlohmann_json::nlohmann_json)
 gtest_discover_tests(test_external_detector DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
-vgrasp_test(test_run_config sim/test_run_config.cc)
-vgrasp_test(test_experiment sim/test_experiment.cc)
-# Published object sets (issue 16); runs the command line for a round and `objects check`.
-vgrasp_test(test_user_objects sim/test_user_objects.cc)
-target_compile_definitions(test_user_objects PRIVATE VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
-add_dependencies(test_user_objects vgrasp)
-# Progress lines on a pseudo-terminal and in logs (runs the command line through `script`).
-add_executable(test_progress sim/test_progress.cc)
-target_link_libraries(test_progress PRIVATE GTest::gtest_main vgrasp_bench)
-target_compile_definitions(test_progress PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}"
-                                                 VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
-add_dependencies(test_progress vgrasp)
-gtest_discover_tests(test_progress DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
-# The detection pages (issue 18): the trace, and the pages in Debian's headless Chromium.
-vgrasp_test(test_detection_page sim/test_detection_page.cc)
-target_link_libraries(test_detection_page PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(test_detection_page PRIVATE VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
-add_dependencies(test_detection_page vgrasp)
-# Slurm job arrays on a real single-node Slurm started by the suite (tools/slurm_cluster.sh).
-add_executable(test_slurm sim/test_slurm.cc)
-target_link_libraries(test_slurm PRIVATE GTest::gtest_main vgrasp_core)
-target_compile_definitions(test_slurm PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}"
-                                              VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
-add_dependencies(test_slurm vgrasp)
-# One ctest test for the whole suite: one cluster and one local reference run for its four tests.
-add_test(NAME Slurm.JobArrays COMMAND test_slurm)
-set_tests_properties(Slurm.JobArrays PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
-target_link_libraries(test_experiment PRIVATE nlohmann_json::nlohmann_json)
-# The kill -9 test runs the command line itself, alone (its timing is the point).
-add_executable(test_kill9 sim/test_kill9.cc)
-target_link_libraries(test_kill9 PRIVATE GTest::gtest_main vgrasp_core)
-target_compile_definitions(test_kill9 PRIVATE VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
-add_dependencies(test_kill9 vgrasp)
-gtest_discover_tests(test_kill9 DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT} RUN_SERIAL TRUE)
-vgrasp_test(test_hold sim/test_hold.cc)
-vgrasp_test(test_calibration hardware/test_calibration.cc)
-target_link_libraries(test_calibration PRIVATE vgrasp_calibration)
-
-if(VGRASP_HAVE_ROS)
-  # Stand-ins for the robot side, speaking its real interfaces (realsense-ros topics, kinova-ros
-  # actions): the camera renders the simulation, the driver moves a model of the arm. Test side
-  # only: the hardware backend itself never links the simulator.
-  add_executable(vgrasp_fake_camera hardware/stand_ins/fake_camera.cc)
-  target_link_libraries(vgrasp_fake_camera PRIVATE vgrasp_sim PkgConfig::ROS)
-  add_executable(vgrasp_fake_kinova hardware/stand_ins/fake_kinova.cc)
-  target_link_libraries(vgrasp_fake_kinova PRIVATE vgrasp_world_model kinova_msgs
-                        nlohmann_json::nlohmann_json mujoco::mujoco)
-  # ROS1's generated headers need C++17 (hardware/CMakeLists.txt).
-  set_target_properties(vgrasp_fake_camera vgrasp_fake_kinova PROPERTIES CXX_STANDARD 17)
-  # Against a live ROS master (tools/with_rosmaster.sh, started by tools/test.sh and .ci/run).
-  vgrasp_test(test_hardware hardware/test_hardware.cc)
-  target_link_libraries(test_hardware PRIVATE vgrasp_hardware nlohmann_json::nlohmann_json)
-  target_compile_definitions(test_hardware PRIVATE
-    VGRASP_FAKE_CAMERA="$<TARGET_FILE:vgrasp_fake_camera>"
-    VGRASP_FAKE_KINOVA="$<TARGET_FILE:vgrasp_fake_kinova>")
-  add_dependencies(test_hardware vgrasp_fake_camera vgrasp_fake_kinova)
-endif()
-
-# The rooms' link rules on the build's own closures, link lines and symbols (link_rooms.cmake).
-if(VGRASP_HAVE_ROS)
-  set(_hw ON)
-else()
-  set(_hw OFF)
-endif()
-add_test(NAME LinkRooms.CoreAndHardwareDoNotLinkTheSimulator
-         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DHARDWARE=${_hw}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/link_rooms.cmake)
-
 # The command line's option tables (tools/cli/options.cc), against core alone.
 add_executable(test_cli_options tools/test_cli_options.cc ${VGRASP_SOURCE_DIR}/tools/cli/options.cc)
 target_link_libraries(test_cli_options PRIVATE GTest::gtest_main vgrasp_core)
 target_compile_definitions(test_cli_options PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
 gtest_discover_tests(test_cli_options DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
 
+if(VGRASP_SANITIZE)
+  # What the sanitize preset builds: these suites and the fuzz targets, not the whole tree.
+  add_custom_target(vgrasp_sanitize_suites)
+  add_dependencies(vgrasp_sanitize_suites test_core test_noise test_robot test_world test_render
+                   test_bad_input test_ground_truth test_run_config test_calibration test_protocol
+                   test_external_detector test_cli_options)
+else()
+  include(whole_runs.cmake)
+endif()
+
 if(VGRASP_FUZZ)
   add_subdirectory(fuzz)
 endif()
-
-# The one test that includes PCL: read_pcd against PCL's writer (tests/core/test_pcd_pcl.cc).
-target_include_directories(test_core PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(test_core PRIVATE ${PCL_DEFINITIONS})
-target_link_libraries(test_core PRIVATE pcl_common pcl_io)

@@ -1,10 +1,22 @@
 #!/usr/bin/env bash
-# Installs what is missing (tools/setup.sh), configures and builds a CMake preset (default release).
+# Installs what is missing (tools/setup.sh), configures and builds a CMake preset.
+#   tools/build.sh [PRESET]   everything of the preset (default release), after `setup.sh all`
+#   tools/build.sh --main     only the `vgrasp` command line of the release preset, after
+#                             `setup.sh main` (the quick start's main job)
+# The build is configured again whenever setup.sh installed something, so that a build first
+# configured by the main job (no GoogleTest, no ROS1) gains the suites and the hardware backend.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+profile=all
+targets=()
+if [ "${1:-}" = "--main" ]; then
+  profile=main
+  targets=(--target vgrasp)
+  shift
+fi
 preset=${1:-release}
-./tools/setup.sh
-if [ ! -f "build/$preset/build.ninja" ]; then
+installed=$(./tools/setup.sh "$profile" | tee /dev/stderr | grep -c '^setup.sh: installed' || true)
+if [ ! -f "build/$preset/build.ninja" ] || [ "$installed" != 0 ]; then
   cmake --preset "$preset" >/dev/null
 fi
-cmake --build --preset "$preset"
+cmake --build --preset "$preset" "${targets[@]}"

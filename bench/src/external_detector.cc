@@ -218,7 +218,7 @@ struct ExternalDetector::Impl {
                   {"motion", {{"pregrasp", p.motion.pregrasp}, {"lift", p.motion.lift}}},
                   {"min_tip_height", p.min_tip_height}};
     send(hello.dump());
-    const json ready = reply("its 'ready' line");
+    const json ready = reply("its 'ready' line", spec.start_timeout);
     if (ready.value("type", "") != "ready") fail("expected {\"type\": \"ready\"} after hello");
   }
 
@@ -234,16 +234,15 @@ struct ExternalDetector::Impl {
   }
 
   // The next line, parsed; a fault after the timeout, at EOF or for a line that is not JSON.
-  json reply(const std::string& what) {
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(spec.reply_timeout);
+  json reply(const std::string& what) { return reply(what, spec.reply_timeout); }
+  json reply(const std::string& what, double timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
     size_t nl;
     while ((nl = buffer.find('\n')) == std::string::npos) {
       const double left =
           std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
       if (left <= 0)
-        fail("no reply within " + format_seconds(spec.reply_timeout) + " (waiting for " + what +
-             ")");
+        fail("no reply within " + format_seconds(timeout) + " (waiting for " + what + ")");
       pollfd pf{fd, POLLIN, 0};
       const int r = poll(&pf, 1, static_cast<int>(std::ceil(left * 1000)));
       if (r < 0 && errno == EINTR) continue;
@@ -319,6 +318,8 @@ ExternalDetector::ExternalDetector(const ExternalDetectorSpec& spec, const Detec
   if (!is_external_detector_name(spec.name))
     throw Error("external detector: bad name '" + spec.name + "'");
   if (spec.command.empty()) throw Error("external detector '" + spec.name + "': no command");
+  if (!(spec.start_timeout > 0 && spec.start_timeout <= 3600))
+    throw Error("external detector '" + spec.name + "': start timeout must be in (0, 3600] s");
   if (!(spec.reply_timeout > 0 && spec.reply_timeout <= 3600))
     throw Error("external detector '" + spec.name + "': the timeout must be in (0, 3600] s");
   impl_->spec = spec;

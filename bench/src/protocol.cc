@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "vgrasp/bench/detection_page.h"
 #include "vgrasp/core/atomic_file.h"
@@ -53,6 +54,11 @@ std::string StageSpec::id() const {
 
 void ExperimentParams::validate() const {
   if (rounds <= 0 || rounds > 10000) throw Error("experiment: rounds must be in 1..10000");
+  // Round k's seed is first_seed + k: the last must not wrap around to seed 0.
+  if (first_seed > std::numeric_limits<uint64_t>::max() - static_cast<uint64_t>(rounds - 1))
+    throw Error("experiment: --seed " + std::to_string(first_seed) + " with --rounds " +
+                std::to_string(rounds) + ": the last round's seed would pass 2^64 - 1 (" +
+                std::to_string(std::numeric_limits<uint64_t>::max()) + "); give a smaller --seed");
   if (trials <= 0 || trials > 1000) throw Error("experiment: trials must be in 1..1000");
   if (max_planning_failures <= 0) throw Error("experiment: max_planning_failures must be >= 1");
   if (jobs <= 0 || jobs > 64) throw Error("experiment: jobs must be in 1..64");

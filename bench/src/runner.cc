@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <csignal>
 #include <cstdio>
@@ -12,11 +13,13 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "vgrasp/bench/detection_page.h"
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/classifier.h"
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/file_hash.h"
 #include "vgrasp/core/grasp_image.h"
 #include "vgrasp/core/worker_processes.h"
 
@@ -100,7 +103,7 @@ bool read_manifest(const std::string& path, std::map<std::string, std::string>& 
 }
 
 // Writes OUT/manifest.json, or checks the folder's against this run's (manifest_differences).
-void check_manifest(const std::string& out, const Manifest& now) {
+std::map<std::string, std::string> check_manifest(const std::string& out, const Manifest& now) {
   const std::string path = (fs::path(out) / "manifest.json").string();
   int n = 0;
   const std::string diff = manifest_differences(out, now, &n);
@@ -112,11 +115,69 @@ void check_manifest(const std::string& out, const Manifest& now) {
   if (read_manifest(path, was))
     for (const auto& [k, v] : was) mine.emplace(k, v);  // keep the scenes it ran
   write_file_atomic(path, nlohmann::json(mine).dump(2) + "\n");
+  return mine;
+}
+
+// The settings a round of `background` ran with, as a hash: the manifest's entries but the other
+// backgrounds' scene files (a folder gains stages; the round's own scene is part of it).
+std::string settings_hash(const std::map<std::string, std::string>& manifest,
+                          const std::string& background) {
+  std::string text;
+  for (const auto& [k, v] : manifest)
+    if (k.rfind("scene.", 0) != 0 || k == "scene." + background) text += k + "=" + v + "\n";
+  return text_hash(text);
+}
+
+// A round file's last line: "#digest <settings> <hash of line 1> <hash of line 2> ...", every line
+// before it hashed on its own, so that an edit is found at its line.
+std::string digest_line(const std::string& settings, const std::string& text) {
+  std::string d = "#digest " + settings;
+  size_t a = 0;
+  for (size_t b; (b = text.find('\n', a)) != std::string::npos; a = b + 1)
+    d += " " + text_hash(text.substr(a, b - a));
+  return d + "\n";
+}
+
+// Checks a round file's digest against its lines and the folder's settings; throws naming the
+// file and line when a line was edited, added or removed, or the settings are not those the round
+// ran with. Returns false when the file has no digest line (cut short: run it again).
+bool check_round_digest(const std::string& f, const std::string& settings) {
+  std::ifstream in(f);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  if (lines.empty() || lines.back().rfind("#digest ", 0) != 0) return false;
+  std::vector<std::string> h;
+  {
+    std::istringstream ds(lines.back().substr(8));
+    for (std::string w; ds >> w;) h.push_back(w);
+  }
+  lines.pop_back();
+  const std::string last = "line " + std::to_string(lines.size() + 1);
+  if (h.empty()) throw input_error(f, last, "a digest line with no digest");
+  if (h.size() - 1 != lines.size())
+    throw input_error(f, last,
+                      "its digest covers " + std::to_string(h.size() - 1) +
+                          " lines, the file has " + std::to_string(lines.size()) +
+                          " before it: lines were added or removed after the round was written");
+  for (size_t i = 0; i < lines.size(); ++i)
+    if (text_hash(lines[i]) != h[i + 1])
+      throw input_error(f, "line " + std::to_string(i + 1),
+                        "edited after the round was written (it does not match the file's "
+                        "digest); run the round again by removing the file");
+  if (h[0] != settings)
+    throw input_error(f, "",
+                      "this round ran with other settings than the folder's manifest.json now "
+                      "records (the manifest was edited, or the round comes from another "
+                      "folder); remove the round file to run it again");
+  return true;
 }
 
 // Why a round file cannot be used ("" when it can): every line parses, it starts with the round
-// (or a fault that ended it), the timings section is there, and the records are its own.
-std::string round_file_problem(const std::string& f, const StageSpec& s, int k) {
+// (or a fault that ended it), the timings section is there, the digest ends it, and the records
+// are its own. An edited file is an error (check_round_digest), not a round to run again.
+std::string round_file_problem(const std::string& f, const StageSpec& s, int k,
+                               const std::string& settings) {
+  if (!check_round_digest(f, settings)) return "it has no digest line (cut short)";
   std::ifstream in(f);
   std::string line;
   int ln = 0;
@@ -124,6 +185,7 @@ std::string round_file_problem(const std::string& f, const StageSpec& s, int k) 
   try {
     while (std::getline(in, line)) {
       ++ln;
+      if (line.rfind("#digest ", 0) == 0) break;
       if (line == "#timings") {
         timings = true;
         continue;
@@ -189,7 +251,8 @@ class RunningCounts {
 // Runs the listed tasks in this process, each round written atomically as soon as it is done.
 void run_tasks(const std::vector<std::pair<StageSpec, int>>& tasks, const ExperimentParams& p,
                const DetectorSourceFactory& dets, const RoundSourceFactory& factory,
-               const std::string& out, const std::function<void()>& done) {
+               const std::string& out, const std::map<std::string, std::string>& manifest,
+               const std::function<void()>& done) {
   if (tasks.empty()) return;
   const auto source = factory();
   const auto detectors = dets();
@@ -204,6 +267,7 @@ void run_tasks(const std::vector<std::pair<StageSpec, int>>& tasks, const Experi
     for (const auto& r : log.trials) text += to_json_line(r) + "\n";
     text += "#timings\n";
     for (const auto& t : log.timings) text += to_json_line(t) + "\n";
+    text += digest_line(settings_hash(manifest, stage.background), text);
     write_file_atomic(round_file(out, stage, k), text);
     std::error_code ec;
     fs::remove(marker, ec);
@@ -321,15 +385,18 @@ std::string folder_for(const std::string& out, const Manifest& now) {
 
 namespace {
 
-// With the lock held: the manifest checked or written, and the plan.
-void prepare_locked(const std::vector<StageSpec>& stages, const ExperimentParams& p,
-                    const std::string& out, const Manifest& manifest) {
+// With the lock held: the manifest checked or written, and the plan. Returns the manifest as the
+// folder now holds it.
+std::map<std::string, std::string> prepare_locked(const std::vector<StageSpec>& stages,
+                                                  const ExperimentParams& p, const std::string& out,
+                                                  const Manifest& manifest) {
   Manifest m = experiment_manifest(p);
   m.insert(m.end(), manifest.begin(), manifest.end());
-  check_manifest(out, m);
+  auto written = check_manifest(out, m);
   nlohmann::json plan = {{"rounds", p.rounds}, {"stages", nlohmann::json::array()}};
   for (const auto& s : stages) plan["stages"].push_back(s.id());
   write_file_atomic((fs::path(out) / "plan.json").string(), plan.dump(2) + "\n");
+  return written;
 }
 
 // The rounds of a folder's plan that have no round file: "stage rK, ..." (the first few).
@@ -400,6 +467,93 @@ std::vector<RoundState> experiment_status(const std::string& out) {
   return st;
 }
 
+void verify_experiment_folder(const std::string& out) {
+  const fs::path dir(out);
+  const std::string plan_file = (dir / "plan.json").string();
+  if (!fs::exists(plan_file)) return;
+  std::vector<std::string> plan_stages;
+  int rounds = 0;
+  try {
+    std::ifstream in(plan_file);
+    const nlohmann::json plan = nlohmann::json::parse(in);
+    plan_stages = plan.at("stages").get<std::vector<std::string>>();
+    rounds = plan.at("rounds").get<int>();
+  } catch (const std::exception& e) {
+    throw input_error(plan_file, "",
+                      std::string("not an experiment folder's plan (") + e.what() + ")");
+  }
+  const std::string trials_file = (dir / "trials.jsonl").string();
+  {
+    std::ifstream in(trials_file);
+    if (!in) throw input_error(trials_file, "", "cannot read the trial log");
+    std::string line;
+    for (int ln = 1; std::getline(in, line); ++ln) {
+      if (line.empty()) continue;
+      const TrialRecord r = trial_record_from_json(line, trials_file, ln);
+      if (std::find(plan_stages.begin(), plan_stages.end(), r.stage.id()) == plan_stages.end())
+        throw input_error(trials_file, "line " + std::to_string(ln),
+                          "a record of stage '" + r.stage.id() +
+                              "', which is not in the folder's plan (" + plan_file + ")");
+      if (r.round < 0 || r.round >= rounds)
+        throw input_error(trials_file, "line " + std::to_string(ln),
+                          "a record of round " + std::to_string(r.round) +
+                              ", the plan has rounds 0.." + std::to_string(rounds - 1));
+    }
+  }
+  if (!fs::is_directory(dir / "rounds")) return;  // rounds removed: the merged log stands alone
+  std::map<std::string, std::string> manifest;
+  if (!read_manifest((dir / "manifest.json").string(), manifest))
+    throw input_error((dir / "manifest.json").string(), "", "missing: the folder has round files");
+  std::string trials, timings;
+  for (const auto& id : plan_stages)
+    for (int k = 0; k < rounds; ++k) {
+      std::string fid = id;
+      for (char& c : fid)
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-'))
+          c = '_';
+      const std::string f = (dir / "rounds" / (fid + "_r" + std::to_string(k) + ".jsonl")).string();
+      std::ifstream in(f);
+      if (!in) throw input_error(f, "", "missing: the plan has this round and trials.jsonl exists");
+      std::string head;
+      std::getline(in, head);
+      const TrialRecord r = trial_record_from_json(head, f, 1);
+      if (r.stage.id() != id || r.round != k)
+        throw input_error(f, "line 1",
+                          "belongs to " + r.stage.id() + " round " + std::to_string(r.round));
+      if (!check_round_digest(f, settings_hash(manifest, r.stage.background)))
+        throw input_error(f, "", "it has no digest line (cut short, or written before digests)");
+      in.seekg(0);
+      bool in_timings = false;
+      for (std::string line; std::getline(in, line);) {
+        if (line == "#timings") {
+          in_timings = true;
+          continue;
+        }
+        if (line.rfind("#digest ", 0) == 0) break;
+        (in_timings ? timings : trials) += line + "\n";
+      }
+    }
+  // The merged logs against their rounds, line by line.
+  auto compare = [](const std::string& file, const std::string& expected) {
+    std::ifstream in(file);
+    std::istringstream want(expected);
+    std::string a, b;
+    for (int ln = 1;; ++ln) {
+      const bool ha = static_cast<bool>(std::getline(in, a)),
+                 hb = static_cast<bool>(std::getline(want, b));
+      if (!ha && !hb) return;
+      if (ha != hb || a != b)
+        throw input_error(file, "line " + std::to_string(ln),
+                          !hb   ? "a line no round file has (added by hand?)"
+                          : !ha ? "ends before its round files do (cut short?)"
+                                : "differs from its round file's line (edited by hand?); "
+                                  "vgrasp experiment with the same options merges it again");
+    }
+  };
+  compare(trials_file, trials);
+  compare((dir / "timings.jsonl").string(), timings);
+}
+
 int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,
                    const DetectorSourceFactory& ds, const RoundSourceFactory& factory,
                    const std::string& out, const Manifest& manifest, const RunPart& part) {
@@ -411,7 +565,7 @@ int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams&
   fs::create_directories(fs::path(out) / "rounds");
   fs::create_directories(fs::path(out) / "running");
   const FolderLock lock(out, part.tasks > 1 && !part.merge_only);
-  prepare_locked(stages, p, out, manifest);
+  const auto folder_manifest = prepare_locked(stages, p, out, manifest);
   if (!p.pages.empty() && !part.merge_only) copy_three_js(p.pages_dir);
   // This process's block of the (round, stage) list — round-major, so that each array task holds
   // the same rounds of every stage and the stages' costs (gpd ~4x vcloud per detection) even out
@@ -435,7 +589,9 @@ int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams&
       if (mine) todo.emplace_back(s, k);
       continue;
     }
-    if (const std::string why = round_file_problem(f, s, k); !why.empty()) {
+    if (const std::string why =
+            round_file_problem(f, s, k, settings_hash(folder_manifest, s.background));
+        !why.empty()) {
       if (!mine && !part.whole()) continue;  // another task's to redo; the merge will say
       std::fprintf(stderr, "experiment: %s cannot be used (%s); running that round again\n",
                    f.c_str(), why.c_str());
@@ -474,7 +630,8 @@ int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams&
     RunningCounts counts(out, todo);
     const int jobs = std::min<int>(p.jobs, static_cast<int>(todo.size()));
     if (jobs <= 1) {
-      run_tasks(todo, p, ds, factory, out, [&] { progress.step(counts.update()); });
+      run_tasks(todo, p, ds, factory, out, folder_manifest,
+                [&] { progress.step(counts.update()); });
     } else {
       // Rounds dealt round-robin, so each worker gets a mix of stages.
       const bool ok = run_worker_processes(
@@ -483,7 +640,7 @@ int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams&
             std::vector<std::pair<StageSpec, int>> mine;
             for (size_t i = static_cast<size_t>(j); i < todo.size(); i += static_cast<size_t>(jobs))
               mine.push_back(todo[i]);
-            run_tasks(mine, p, ds, factory, out, tick);
+            run_tasks(mine, p, ds, factory, out, folder_manifest, tick);
           },
           [&] { progress.step(counts.update()); });
       if (!ok)
@@ -513,6 +670,7 @@ int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams&
           in_timings = true;
           continue;
         }
+        if (line.rfind("#digest ", 0) == 0) break;
         (in_timings ? timings : trials) += line + "\n";
       }
     }

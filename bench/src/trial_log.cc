@@ -47,9 +47,7 @@ Eigen::Vector3d vec(const json& j) {
 }
 
 json stage_json(const StageSpec& s) {
-  return {{"background", s.background},
-          {"cameras", s.cameras},
-          {"detector", s.detector_label()}};
+  return {{"background", s.background}, {"cameras", s.cameras}, {"detector", s.detector_label()}};
 }
 StageSpec stage_from(const json& j) {
   StageSpec s;
@@ -171,7 +169,11 @@ json to_json(const TrialRecord& r) {
 
 }  // namespace
 
-std::string to_json_line(const TrialRecord& r) { return to_json(r).dump(); }
+// Bytes that are not UTF-8 (a detector's message, say) are written as U+FFFD rather than failing
+// the write of a whole round.
+std::string to_json_line(const TrialRecord& r) {
+  return to_json(r).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 std::string to_json_line(const TimingRecord& t) {
   json j{{"stage", stage_json(t.stage)},
@@ -184,7 +186,7 @@ std::string to_json_line(const TimingRecord& t) {
          {"seconds_classifier", t.seconds_classifier},
          {"seconds_selection", t.seconds_selection}};
   if (t.seconds_execution_wall) j["seconds_execution_wall"] = *t.seconds_execution_wall;
-  return j.dump();
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 TrialRecord trial_record_from_json(const std::string& line, const std::string& file, int line_no) {

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -10,6 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 #include "vgrasp/core/error.h"
 
@@ -57,19 +60,70 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Moves every entry of `from` into `to` (an existing folder), replacing files of the same name.
-void move_into(const fs::path& from, const fs::path& to) {
-  for (const auto& e : fs::directory_iterator(from)) {
-    const fs::path dst = to / e.path().filename();
+// Moving a staged folder's entries into an existing OUT as one transaction: each file it replaces
+// is first moved aside into `backup` (a sibling of OUT, same filesystem), and a failure at any
+// entry moves everything back, so OUT ends with all the new files or exactly its old ones.
+class MoveInto {
+ public:
+  explicit MoveInto(fs::path backup) : backup_(std::move(backup)) {}
+  ~MoveInto() {
     std::error_code ec;
-    if (e.is_directory() && fs::is_directory(dst)) {
-      move_into(e.path(), dst);
-      continue;
-    }
-    fs::rename(e.path(), dst, ec);
-    if (ec) throw Error(dst.string() + ": could not be written (" + ec.message() + ")");
+    fs::remove_all(backup_, ec);
   }
-}
+
+  void run(const fs::path& from, const fs::path& to) {
+    try {
+      move(from, to, backup_);
+    } catch (...) {
+      undo();
+      throw;
+    }
+  }
+
+ private:
+  void move(const fs::path& from, const fs::path& to, const fs::path& backup) {
+    // In name order: a failure is found at the same entry every time.
+    std::vector<fs::path> entries;
+    for (const auto& e : fs::directory_iterator(from)) entries.push_back(e.path());
+    std::sort(entries.begin(), entries.end());
+    for (const fs::path& src : entries) {
+      const fs::path dst = to / src.filename();
+      std::error_code ec;
+      const bool src_dir = fs::is_directory(fs::symlink_status(src));
+      const auto st = fs::symlink_status(dst, ec);
+      const bool exists = fs::exists(st);
+      if (exists && src_dir && fs::is_directory(st)) {
+        move(src, dst, backup / src.filename());
+        continue;
+      }
+      if (exists && fs::is_directory(st) != src_dir)
+        throw Error(dst.string() + ": could not be written (it exists and is " +
+                    (src_dir ? "not a folder" : "a folder") + "; expected " +
+                    (src_dir ? "a folder" : "a file") + ")");
+      if (exists) {
+        fs::create_directories(backup, ec);
+        if (!ec) fs::rename(dst, backup / src.filename(), ec);
+        if (ec) throw Error(dst.string() + ": could not be replaced (" + ec.message() + ")");
+        moved_aside_.emplace_back(backup / src.filename(), dst);
+      }
+      fs::rename(src, dst, ec);
+      if (ec) throw Error(dst.string() + ": could not be written (" + ec.message() + ")");
+      moved_in_.push_back(dst);
+    }
+  }
+
+  // Last in, first out: the new entries removed, then the old ones put back.
+  void undo() {
+    std::error_code ec;
+    for (auto it = moved_in_.rbegin(); it != moved_in_.rend(); ++it) fs::remove_all(*it, ec);
+    for (auto it = moved_aside_.rbegin(); it != moved_aside_.rend(); ++it)
+      fs::rename(it->first, it->second, ec);
+  }
+
+  fs::path backup_;
+  std::vector<fs::path> moved_in_;
+  std::vector<std::pair<fs::path, fs::path>> moved_aside_;  // (backup, where it was)
+};
 
 }  // namespace
 
@@ -107,7 +161,11 @@ void StagedFolder::commit() {
     if (!fs::is_directory(out_))
       throw Error(out_ + ": could not be written (" + ec.message() + ")");
   }
-  move_into(staging_, out_);
+  std::string tmpl = out_ + ".replaced.XXXXXX";
+  if (!mkdtemp(tmpl.data()))
+    throw Error(out_ + ": cannot create a folder beside it for the files it replaces (" +
+                std::strerror(errno) + ")");
+  MoveInto(tmpl).run(staging_, out_);
   committed_ = true;
 }
 

@@ -30,7 +30,8 @@ std::string duration(double s) {
 }
 }  // namespace
 
-ProgressLine::ProgressLine(std::string what, int done, int total, bool enabled, int every)
+ProgressLine::ProgressLine(std::string what, int done, int total, bool enabled, int every,
+                           Clock clock)
     : what_(std::move(what)),
       done_(done),
       total_(total),
@@ -38,14 +39,15 @@ ProgressLine::ProgressLine(std::string what, int done, int total, bool enabled, 
       first_done_(done),
       enabled_(enabled),
       tty_(enabled && isatty(2)),
-      t0_(now_seconds()) {}
+      clock_(clock ? std::move(clock) : Clock(now_seconds)),
+      t0_(clock_()) {}
 
 ProgressLine::~ProgressLine() {
   if (tty_ && done_ > first_done_) std::fprintf(stderr, "\n");
 }
 
 std::string ProgressLine::line(const std::string& detail) const {
-  const double elapsed = now_seconds() - t0_;
+  const double elapsed = clock_() - t0_;
   std::string l = what_ + " " + std::to_string(done_) + "/" + std::to_string(total_);
   if (!detail.empty()) l += "  " + detail;
   l += "  elapsed " + duration(elapsed);

@@ -2,6 +2,10 @@
 
 #include "vgrasp/sim/depth_noise.h"
 
+#include <cstdio>
+
+#include "vgrasp/core/error.h"
+
 #include <mujoco/mujoco.h>
 
 #include "vgrasp/sim/ground_truth.h"
@@ -28,6 +32,19 @@ bench::Observation SimBackend::observe() {
   for (size_t i = 0; i < cams.size(); ++i) {
     Frame f = renderer_.render(cams[i], true);
     apply_depth_noise(f, noise_, world_->seed(), 1000 + 64 * frames_taken_ + i);
+    // A camera that sees nothing is a rig mistake: say which camera of which file, and why.
+    if (f.valid_count() == 0) {
+      const auto& c = cams[i];
+      char b[400];
+      std::snprintf(b, sizeof b,
+                    "camera '%s' at (%.3f, %.3f, %.3f) m looking at (%.3f, %.3f, %.3f) sees no "
+                    "depth between sensor.min_depth %.3f m and sensor.max_depth %.3f m (nothing "
+                    "of the scene in that range); expected its distance, z and target to frame "
+                    "the field",
+                    c.name.c_str(), c.position.x(), c.position.y(), c.position.z(), c.target.x(),
+                    c.target.y(), c.target.z(), noise_.min_depth, noise_.max_depth);
+      throw input_error(world_->config().rig_file, "cameras[" + std::to_string(i) + "]", b);
+    }
     obs.frames.push_back(std::move(f));
   }
   ++frames_taken_;

@@ -56,7 +56,7 @@ Frame small_frame() {
 class ExternalDetectorTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
+    dir_ = vgrasp::test::temp_dir() /
            ("vgrasp_external_" + std::to_string(::getpid()) + "_" +
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
@@ -168,7 +168,11 @@ TEST_F(ExternalDetectorTest, NoGraspsIsADetectionWithoutAGrasp) {
 TEST_F(ExternalDetectorTest, ASilentDetectorIsATimeoutFault) {
   const ExternalDetector d(program("obs = next(msgs)\ntime.sleep(600)\n", 1.0), params_, stage());
   const std::string msg = test::error_of([&] { detect(d); });
-  EXPECT_NE(msg.find("external detector 'ext-test': no reply within 1 s"), std::string::npos)
+  // The 1 s are the observation's: the start (Python importing numpy, slow under the
+  // sanitizers) has its own timeout.
+  EXPECT_NE(msg.find("external detector 'ext-test': no reply within 1 s (waiting for the grasps "
+                     "of observation 0)"),
+            std::string::npos)
       << msg;
 }
 
@@ -265,7 +269,8 @@ TEST_F(ExternalDetectorTest, AKilledExperimentLeavesNoDetectorBehind) {
     _exit(0);
   }
   pid_t detector = 0;
-  for (int i = 0; i < 200 && detector == 0; ++i) {
+  // Deadlines (120 s, 60 s) far above the second Python takes to start here: they end a hang.
+  for (int i = 0; i < 2400 && detector == 0; ++i) {
     std::ifstream in(pid_file);
     if (!(in >> detector)) detector = 0;
     if (detector == 0) usleep(50000);
@@ -275,7 +280,7 @@ TEST_F(ExternalDetectorTest, AKilledExperimentLeavesNoDetectorBehind) {
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
   bool gone = false;
-  for (int i = 0; i < 100 && !gone; ++i) {
+  for (int i = 0; i < 1200 && !gone; ++i) {
     gone = !running(detector);
     if (!gone) usleep(50000);
   }

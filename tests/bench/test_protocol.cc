@@ -8,10 +8,12 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <deque>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -135,7 +137,7 @@ class SharedDetectorSource final : public DetectorSource {
 using test::read_text;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / name;
+  const fs::path d = vgrasp::test::temp_dir() / name;
   fs::remove_all(d);
   return d;
 }
@@ -638,7 +640,7 @@ TEST(ExperimentFolder, ASecondRunIntoTheFolderIsRefused) {
 TEST(ExperimentFolder, RoundFilesStayUnderOutWhateverTheBackgroundsName) {
   Folder f;
   const fs::path out = fresh_dir("vgrasp_folder_paths");
-  const fs::path elsewhere = fs::temp_directory_path() / "vgrasp_folder_paths_elsewhere";
+  const fs::path elsewhere = vgrasp::test::temp_dir() / "vgrasp_folder_paths_elsewhere";
   fs::remove_all(elsewhere);
   // A background given as a scene path (issue 16 lets users do so): on main before issue 15 its
   // round files were written at that path, outside OUT.
@@ -651,4 +653,131 @@ TEST(ExperimentFolder, RoundFilesStayUnderOutWhateverTheBackgroundsName) {
     EXPECT_EQ(e.path().parent_path(), out / "rounds");
   }
   EXPECT_EQ(files, 3);
+}
+
+// Integrity of an experiment folder: each round file ends with a digest of its lines and of the
+// settings it ran with. On main before, an edited record was merged into the log as it was, and
+// changed Table 2.
+namespace {
+
+// Replaces the first occurrence of `from` in a file by `to`; false when it is not there.
+bool edit(const fs::path& f, const std::string& from, const std::string& to) {
+  std::string t = read_text(f);
+  const size_t at = t.find(from);
+  if (at == std::string::npos) return false;
+  t.replace(at, from.size(), to);
+  std::ofstream(f, std::ios::binary) << t;
+  return true;
+}
+
+// The number of the first line of a file that contains `what` (0: none).
+int line_of(const fs::path& f, const std::string& what) {
+  std::ifstream in(f);
+  std::string l;
+  for (int n = 1; std::getline(in, l); ++n)
+    if (l.find(what) != std::string::npos) return n;
+  return 0;
+}
+
+}  // namespace
+
+TEST(ExperimentFolder, AnEditedRoundRecordIsAnErrorNamingItsFileAndLine) {
+  Folder f;
+  const fs::path out = fresh_dir("vgrasp_folder_edited_round");
+  ASSERT_EQ(f.run(out, kStages), 3);
+  const std::string log = read_text(out / "trials.jsonl");
+  // Round 0's script is "SSFN": its third detection failed. Say it succeeded.
+  const fs::path r0 = out / "rounds" / "steps-1cam-vcloud_r0.jsonl";
+  const int ln = line_of(r0, "\"success\":false");
+  ASSERT_GT(ln, 0) << read_text(r0);
+  const std::string original = read_text(r0);
+  ASSERT_TRUE(edit(r0, "\"success\":false", "\"success\":true"));
+  const std::string e = error_of([&] { f.run(out, kStages); });
+  EXPECT_EQ(e, r0.string() + ": line " + std::to_string(ln) +
+                   ": edited after the round was written (it does not match the file's digest); "
+                   "run the round again by removing the file");
+  EXPECT_EQ(read_text(out / "trials.jsonl"), log) << "the edit reached the merged log";
+  // Table 2 again from the folder: the same error, and the merged log, edited by hand, too.
+  EXPECT_EQ(error_of([&] { verify_experiment_folder(out.string()); }), e);
+  std::ofstream(r0, std::ios::binary) << original;
+  EXPECT_EQ(error_of([&] { verify_experiment_folder(out.string()); }), "no error");
+  const int lt = line_of(out / "trials.jsonl", "\"success\":false");
+  ASSERT_TRUE(edit(out / "trials.jsonl", "\"success\":false", "\"success\":true"));
+  EXPECT_EQ(error_of([&] { verify_experiment_folder(out.string()); }),
+            (out / "trials.jsonl").string() + ": line " + std::to_string(lt) +
+                ": differs from its round file's line (edited by hand?); vgrasp experiment with "
+                "the same options merges it again");
+  // A rerun merges the rounds again and the log is what it was.
+  EXPECT_EQ(f.run(out, kStages), 0);
+  EXPECT_EQ(read_text(out / "trials.jsonl"), log);
+  // A line removed from a round file is found too.
+  {
+    std::string t = read_text(r0);
+    t.erase(t.find('\n') + 1, t.find('\n', t.find('\n') + 1) - t.find('\n'));
+    std::ofstream(r0, std::ios::binary) << t;
+  }
+  EXPECT_NE(error_of([&] { f.run(out, kStages); })
+                .find(r0.string() + ": line " + std::to_string(line_of(r0, "#digest")) +
+                      ": its digest covers "),
+            std::string::npos);
+}
+
+// The manifest edited by hand to say the rounds had 5 trials where they had 4: the next run with
+// --trials 5 agreed with it and reused the 4-trial rounds as complete.
+TEST(ExperimentFolder, AnEditedManifestIsCheckedAgainstTheRoundsNotTrusted) {
+  Folder f;
+  const fs::path out = fresh_dir("vgrasp_folder_edited_manifest");
+  ASSERT_EQ(f.run(out, kStages), 3);
+  ASSERT_TRUE(
+      edit(out / "manifest.json", "\"experiment.trials\": \"4\"", "\"experiment.trials\": \"5\""))
+      << read_text(out / "manifest.json");
+  Folder g = f;
+  g.p.trials = 5;
+  const std::string e = error_of([&] { g.run(out, kStages); });
+  EXPECT_EQ(e, (out / "rounds" / "steps-1cam-vcloud_r0.jsonl").string() +
+                   ": this round ran with other settings than the folder's manifest.json now "
+                   "records (the manifest was edited, or the round comes from another folder); "
+                   "remove the round file to run it again");
+  EXPECT_EQ(error_of([&] { verify_experiment_folder(out.string()); }), e);
+}
+
+// A record of a stage the folder's plan does not have (pasted into its log): before, it became a
+// row of Table 2.
+TEST(ExperimentFolder, ARecordOfAStageNotInThePlanIsAnError) {
+  Folder f;
+  const fs::path out = fresh_dir("vgrasp_folder_foreign_stage");
+  ASSERT_EQ(f.run(out, kStages), 3);
+  std::string line;
+  {
+    std::ifstream in(out / "trials.jsonl");
+    std::getline(in, line);
+  }
+  const std::string steps = "\"background\":\"steps\"";
+  const size_t at = line.find(steps);
+  ASSERT_NE(at, std::string::npos) << line;
+  line.replace(at, steps.size(), "\"background\":\"pillars\"");
+  const std::string before = read_text(out / "trials.jsonl");
+  const int n = static_cast<int>(std::count(before.begin(), before.end(), '\n'));
+  {
+    std::ofstream app(out / "trials.jsonl", std::ios::app);
+    app << line << "\n";
+  }
+  EXPECT_EQ(error_of([&] { verify_experiment_folder(out.string()); }),
+            (out / "trials.jsonl").string() + ": line " + std::to_string(n + 1) +
+                ": a record of stage 'pillars-1cam-vcloud', which is not in the folder's plan (" +
+                (out / "plan.json").string() + ")");
+}
+
+TEST(ExperimentFolder, SeedsThatWouldWrapAroundAreAnError) {
+  ExperimentParams p;
+  p.rounds = 2;
+  p.first_seed = std::numeric_limits<uint64_t>::max();
+  EXPECT_EQ(error_of([&] { p.validate(); }),
+            "experiment: --seed 18446744073709551615 with --rounds 2: the last round's seed would "
+            "pass 2^64 - 1 (18446744073709551615); give a smaller --seed");
+  p.first_seed = std::numeric_limits<uint64_t>::max() - 1;  // the last round's seed is 2^64 - 1
+  EXPECT_EQ(error_of([&] { p.validate(); }), "no error");
+  p.rounds = 1;
+  p.first_seed = std::numeric_limits<uint64_t>::max();
+  EXPECT_EQ(error_of([&] { p.validate(); }), "no error");
 }

@@ -12,13 +12,14 @@
 #include <thread>
 #include <vector>
 
+#include "../test_support.h"
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/error.h"
 
 namespace fs = std::filesystem;
 
 TEST(AtomicFile, ConcurrentWritersNeverFailAndLeaveOneWholeContent) {
-  const fs::path dir = fs::temp_directory_path() / "vgrasp_test_atomic_file";
+  const fs::path dir = vgrasp::test::temp_dir() / "vgrasp_test_atomic_file";
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string path = (dir / "trials.jsonl").string();
@@ -68,7 +69,7 @@ std::vector<std::string> names_in(const fs::path& dir) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / name;
+  const fs::path dir = vgrasp::test::temp_dir() / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -131,6 +132,39 @@ TEST(StagedFolder, AnExistingFolderKeepsItsOtherFiles) {
   EXPECT_EQ(text_of(out / "x.txt"), "new");
   EXPECT_EQ(names_in(out / "sub"), (std::vector<std::string>{"keep.txt", "y.txt"}));
   EXPECT_EQ(names_in(dir), (std::vector<std::string>{"results"}));
+}
+
+// A failure part-way through the commit into an existing folder: the files moved in before it are
+// taken out again and the ones they replaced put back (before, the folder was left with the first
+// new files beside the old rest).
+TEST(StagedFolder, AFailureDuringTheCommitLeavesTheExistingFolderAsItWas) {
+  const fs::path dir = fresh_dir("vgrasp_test_staged_rollback");
+  const fs::path out = dir / "render";
+  fs::create_directories(out / "c_depth.png");  // a folder where the run writes a file
+  vgrasp::write_file_atomic((out / "c_depth.png" / "inside.txt").string(), "inside");
+  vgrasp::write_file_atomic((out / "a_camera.json").string(), "old a");
+  vgrasp::write_file_atomic((out / "notes.md").string(), "mine");
+  const std::string before_a = text_of(out / "a_camera.json");
+  std::string msg;
+  {
+    vgrasp::StagedFolder s(out.string());
+    // In name order a_ and b_ go in before c_ fails.
+    for (const char* f : {"a_camera.json", "b_cloud.pcd", "c_depth.png", "d_overview.png"})
+      vgrasp::write_file_atomic((fs::path(s.path()) / f).string(), std::string("new ") + f);
+    try {
+      s.commit();
+    } catch (const vgrasp::Error& e) {
+      msg = e.what();
+    }
+  }
+  EXPECT_EQ(msg, (out / "c_depth.png").string() +
+                     ": could not be written (it exists and is a folder; expected a file)");
+  EXPECT_EQ(names_in(out), (std::vector<std::string>{"a_camera.json", "c_depth.png", "notes.md"}));
+  EXPECT_EQ(text_of(out / "a_camera.json"), before_a);
+  EXPECT_EQ(text_of(out / "notes.md"), "mine");
+  EXPECT_EQ(text_of(out / "c_depth.png" / "inside.txt"), "inside");
+  // Neither the staging folder nor the one for replaced files is left beside it.
+  EXPECT_EQ(names_in(dir), (std::vector<std::string>{"render"}));
 }
 
 TEST(StagedFolder, AFileWhereTheFolderShouldBeIsAnError) {

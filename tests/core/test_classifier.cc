@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../test_support.h"
 #include "vgrasp/core/classifier.h"
 #include "vgrasp/core/error.h"
 
@@ -30,7 +31,7 @@ TEST(Classifier, AMissingModelIsOneClearErrorNamingTheFile) {
 }
 
 TEST(Classifier, ACorruptModelIsOneClearErrorAtLoadTime) {
-  const auto path = (std::filesystem::temp_directory_path() / "vgrasp_corrupt.onnx").string();
+  const auto path = (vgrasp::test::temp_dir() / "vgrasp_corrupt.onnx").string();
   std::ofstream(path, std::ios::binary) << "this is not a protobuf \x01\x02\x03 model";
   const std::string msg = error_of(path);
   EXPECT_NE(msg.find(path), std::string::npos) << msg;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 
+#include "../test_support.h"
 #include "vgrasp/core/cloud.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/frame_io.h"
@@ -91,7 +92,7 @@ TEST(Frame, BadFramesAreRejectedWithAClearError) {
 }
 
 TEST(FrameIo, DepthPngAndCameraJsonRoundTripInMillimetres) {
-  const auto dir = std::filesystem::temp_directory_path() / "vgrasp_test_frame_io";
+  const auto dir = vgrasp::test::temp_dir() / "vgrasp_test_frame_io";
   std::filesystem::create_directories(dir);
   Frame f = plane_frame(0.6);
   f.depth[5] = 0.61234f;
@@ -109,7 +110,7 @@ TEST(FrameIo, DepthPngAndCameraJsonRoundTripInMillimetres) {
 }
 
 TEST(PcdIo, WrittenCloudReadsBack) {
-  const auto path = (std::filesystem::temp_directory_path() / "vgrasp_test.pcd").string();
+  const auto path = (vgrasp::test::temp_dir() / "vgrasp_test.pcd").string();
   const Cloud c = frames_to_cloud({plane_frame(0.6)});
   write_pcd(path, c);
   const Cloud r = read_pcd(path);
@@ -121,7 +122,7 @@ TEST(PcdIo, WrittenCloudReadsBack) {
 namespace {
 
 std::string pcd_error(const std::string& name, const std::string& bytes) {
-  const auto path = (std::filesystem::temp_directory_path() / name).string();
+  const auto path = (vgrasp::test::temp_dir() / name).string();
   std::ofstream(path, std::ios::binary) << bytes;
   try {
     read_pcd(path);
@@ -140,7 +141,7 @@ const char* kHeader =
 // Found by fuzzing (tests/fuzz/fuzz_pcd.cc): PCL 1.13 segfaulted on an empty file and read past
 // the data of a short one. Each is now one error naming the file.
 TEST(PcdIo, MalformedFilesAreErrorsNamingTheFileNotCrashes) {
-  const auto tmp = std::filesystem::temp_directory_path().string() + "/";
+  const auto tmp = vgrasp::test::temp_dir().string() + "/";
   EXPECT_EQ(pcd_error("vgrasp_empty.pcd", ""),
             tmp + "vgrasp_empty.pcd: PCD header: no DATA line (not a PCD file?)");
   // Binary data for 3 points of 12 bytes: 35 bytes is one short.

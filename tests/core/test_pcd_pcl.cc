@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "../test_support.h"
 #include "vgrasp/core/pcd_io.h"
 
 TEST(PcdIo, ReadsWhatPclWritesInEveryEncoding) {
@@ -21,8 +22,7 @@ TEST(PcdIo, ReadsWhatPclWritesInEveryEncoding) {
     pc.push_back(p);
   }
   pc.points[7].x = NAN;
-  const std::string f =
-      (std::filesystem::temp_directory_path() / "vgrasp_pcl_written.pcd").string();
+  const std::string f = (vgrasp::test::temp_dir() / "vgrasp_pcl_written.pcd").string();
   for (int mode = 0; mode < 3; ++mode) {
     ASSERT_EQ(mode == 0   ? pcl::io::savePCDFileASCII(f, pc)
               : mode == 1 ? pcl::io::savePCDFileBinary(f, pc)

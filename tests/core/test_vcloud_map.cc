@@ -9,6 +9,7 @@
 #include <limits>
 #include <set>
 
+#include "../test_support.h"
 #include "synthetic.h"
 #include "vgrasp/core/completeness.h"
 #include "vgrasp/core/error.h"
@@ -212,7 +213,7 @@ TEST_F(BoxScene, DenseGridFusionEqualsOctoMapNodeUpdates) {
 TEST_F(BoxScene, MapExportsToOctoMapBinaryAndRejectsBadInput) {
   OccupancyMap m(MapParams{}, ws);
   m.insert_frame(cam(0), pats, kDefaultDepthThreshold);
-  const std::string path = (std::filesystem::temp_directory_path() / "vgrasp_test_map.bt").string();
+  const std::string path = (vgrasp::test::temp_dir() / "vgrasp_test_map.bt").string();
   m.write_bt(path);
   // Read back with OctoMap itself: the mapped cloud is occupied there and the mapped v-cloud
   // free, voxel for voxel (a file of the right size with wrong contents would fail here).

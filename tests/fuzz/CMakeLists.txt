@@ -15,6 +15,7 @@ function(vgrasp_fuzz_target name)
            COMMAND fuzz_${name} -runs=20000 -seed=1 -timeout=20 -rss_limit_mb=3000 ${_new}
                    ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   set_tests_properties(Fuzz.${name} PROPERTIES TIMEOUT 900)
+  add_dependencies(vgrasp_sanitize_suites fuzz_${name})
 endfunction()
 
 vgrasp_fuzz_target(scene_yaml vgrasp_world_model)

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../test_support.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/hardware/calibration.h"
 #include "vgrasp/sim/depth_camera.h"
@@ -33,7 +34,7 @@ struct BoardScene {
     board.squares_y = 7;
     board.square = 0.06;
     board.marker = 0.045;
-    dir = fs::temp_directory_path() / ("vgrasp_calib_" + std::to_string(getpid()));
+    dir = vgrasp::test::temp_dir() / ("vgrasp_calib_" + std::to_string(getpid()));
     fs::create_directories(dir);
     const std::string png = (dir / "board.png").string();
     hardware::write_image(png, hardware::board_image(board, 2000));
@@ -112,7 +113,7 @@ TEST(Calibration, NoBoardInViewIsNotAPose) {
 }
 
 TEST(Calibration, FilesRoundTripAndBadOnesNameTheField) {
-  const fs::path dir = fs::temp_directory_path() / ("vgrasp_calfile_" + std::to_string(getpid()));
+  const fs::path dir = vgrasp::test::temp_dir() / ("vgrasp_calfile_" + std::to_string(getpid()));
   fs::create_directories(dir);
   hardware::CameraCalibration c;
   c.camera = "camera1";

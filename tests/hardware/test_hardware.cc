@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "../test_support.h"
 #include "vgrasp/bench/experiment.h"
 #include "vgrasp/core/random.h"
 #include "vgrasp/hardware/hardware_backend.h"
@@ -86,7 +87,7 @@ struct Rig {
     EXPECT_NE(std::getenv("ROS_MASTER_URI"), nullptr)
         << "ROS_MASTER_URI is not set: run under tools/with_rosmaster.sh (tools/test.sh does)";
     ns = "/t" + std::to_string(getpid()) + "_" + name;
-    dir = fs::temp_directory_path() / ("vgrasp_hw" + ns);
+    dir = vgrasp::test::temp_dir() / ("vgrasp_hw" + ns);
     fs::remove_all(dir);
     fs::create_directories(dir);
     record = (dir / "goals.jsonl").string();
@@ -113,7 +114,7 @@ struct Rig {
         VGRASP_FAKE_KINOVA, "--scene", kScene, "--record", record, "--ns", ns + "/m1n6s200_driver"};
     drv.insert(drv.end(), driver_flags.begin(), driver_flags.end());
     driver = std::make_unique<Proc>(drv);
-    for (int i = 0; i < 300 && !fs::exists(calib); ++i)
+    for (int i = 0; i < 2400 && !fs::exists(calib); ++i)  // a deadline for a hang, not a measure
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     const std::string yaml = (dir / "hardware.yaml").string();
     std::ofstream(yaml) << "scene: " << kScene << "\n"
@@ -396,7 +397,7 @@ TEST(HardwareFaults, OperatorDecliningTheFirstMotionMovesNothing) {
 }
 
 TEST(HardwareConfig, BadFilesNameTheFieldAndNeedNoRos) {
-  const fs::path dir = fs::temp_directory_path() / ("vgrasp_hwcfg_" + std::to_string(getpid()));
+  const fs::path dir = vgrasp::test::temp_dir() / ("vgrasp_hwcfg_" + std::to_string(getpid()));
   fs::create_directories(dir);
   auto expect_error = [&](const std::string& yaml, const std::string& needle) {
     const std::string p = (dir / "h.yaml").string();

@@ -1,12 +1,19 @@
 // Bad input gives one clear error naming the file and the field.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
 
+#include "../test_support.h"
 #include "vgrasp/core/error.h"
+#include "vgrasp/sim/egl_context.h"
+#include "vgrasp/sim/sim_backend.h"
 #include "vgrasp/sim/world.h"
 
 using namespace vgrasp;
@@ -18,7 +25,7 @@ namespace {
 const std::string kScenes = std::string(VGRASP_SOURCE_DIR) + "/scenes/";
 
 fs::path tmpdir() {
-  const fs::path d = fs::temp_directory_path() / "vgrasp_test_bad_input";
+  const fs::path d = vgrasp::test::temp_dir() / "vgrasp_test_bad_input";
   fs::create_directories(d);
   return d;
 }
@@ -278,4 +285,121 @@ TEST(BadInput, UnknownPoolAndRigKeysAndNonFiniteMeshesAreNamed) {
                                    "objects_per_rond: 5\n";
   EXPECT_TRUE(mentions(error_of([&] { load_scene((d / "top.yaml").string()); }), "top.yaml:5",
                        "objects_per_rond: unknown key"));
+}
+
+// The messages that named no file or field, or the wrong one, before: each now names the file and
+// field and says what was expected.
+namespace {
+
+// A scene of the shipped pool on a rig edited by `edit`.
+std::string scene_on_rig(const fs::path& d, const std::string& name,
+                         const std::function<void(std::string&)>& edit) {
+  const std::string rig = rig_copy(d, "rig_" + name, edit);
+  std::ofstream(d / name) << "name: x\nrig: " << rig << "\npool: " << kScenes
+                          << "../models/objects/pool.yaml\nbackground: {type: tabletop}\n";
+  return (d / name).string();
+}
+
+// Camera 1's three lines "distance/z/target" of the shipped rig replaced.
+std::function<void(std::string&)> camera1(const std::string& lines) {
+  return [lines](std::string& text) {
+    const size_t a = text.find("    distance: 0.6\n    z: 0.6\n    target: [0.0, 0.0, 0.0]\n");
+    ASSERT_NE(a, std::string::npos);
+    text.replace(a,
+                 std::string("    distance: 0.6\n    z: 0.6\n    target: [0.0, 0.0, 0.0]\n").size(),
+                 lines);
+  };
+}
+
+}  // namespace
+
+TEST(BadInput, ACameraLookingAtItsOwnPositionNamesTheRigAndField) {
+  const fs::path d = tmpdir();
+  // At azimuth 60°, 0.6 m out and 0.6 m up: (0.3, 0.5196, 0.6), which is also its target.
+  const std::string s = scene_on_rig(
+      d, "self_target.yaml",
+      camera1("    distance: 0.6\n    z: 0.6\n    target: [0.3, 0.5196152423, 0.6]\n"));
+  const std::string e = error_of([&] { load_scene(s); });
+  EXPECT_TRUE(mentions(e, (d / "rig_self_target.yaml").string() + ": cameras[0].target",
+                       "equals the camera's position (0.300, 0.520, 0.600) m"));
+}
+
+TEST(BadInput, ACameraThatSeesNothingNamesTheRigAndCamera) {
+  const fs::path d = tmpdir();
+  // 5 cm above the field looking straight down: all of it nearer than the D435's 0.175 m.
+  const std::string s =
+      scene_on_rig(d, "too_near.yaml",
+                   camera1("    distance: 0.001\n    z: 0.05\n    target: [0.0, 0.0, 0.0]\n"));
+  const SceneConfig cfg = load_scene(s);
+  const ObjectPool pool = load_pool(cfg.pool_file);
+  WorldOptions opt;
+  opt.object_names = {"mug"};
+  World world(cfg, pool, 1, opt);
+  EglContext egl;
+  SimBackend backend(world, egl);
+  const std::string e = error_of([&] { backend.observe(); });
+  EXPECT_TRUE(mentions(e, (d / "rig_too_near.yaml").string() + ": cameras[0]: camera 'camera1'",
+                       "sees no depth between sensor.min_depth 0.175 m and sensor.max_depth"));
+}
+
+TEST(BadInput, BracketsNestedThousandsDeepAreSaidToBe) {
+  const fs::path d = tmpdir();
+  std::ofstream(d / "deep.yaml") << "name: x\nrig: " << std::string(10000, '[') << "\n";
+  // Before: "malformed YAML (yaml-cpp: error at line 3, column 1: bad file)".
+  EXPECT_TRUE(mentions(error_of([&] { load_scene((d / "deep.yaml").string()); }),
+                       (d / "deep.yaml").string() + ":2: brackets nested more than 64 levels deep",
+                       "(at column 70)"));
+}
+
+TEST(BadInput, AMeshThatIsAFolderOrANameThatIsNotPlainAreNamed) {
+  const fs::path d = tmpdir();
+  fs::create_directories(d / "a_folder.obj");
+  std::ofstream(d / "folder_pool.yaml")
+      << "objects:\n  - {name: g, mass: 0.01, mesh: a_folder.obj}\n";
+  // Before: "assimp cannot read this mesh: " and nothing after it.
+  EXPECT_TRUE(mentions(error_of([&] { load_pool((d / "folder_pool.yaml").string()); }),
+                       (d / "a_folder.obj").string(), "mesh file is a folder, expected a file"));
+  // Bytes that are not UTF-8 in a scene's name: before, they reached the trial log's JSON writer.
+  std::ofstream(d / "bytes.yaml") << "name: st\xff"
+                                     "eps\nrig: "
+                                  << kScenes << "rig_fig13.yaml\npool: " << kScenes
+                                  << "../models/objects/pool.yaml\nbackground: {type: steps}\n";
+  EXPECT_TRUE(mentions(error_of([&] { load_scene((d / "bytes.yaml").string()); }),
+                       (d / "bytes.yaml").string() + ": name: expected 1 to 64 letters",
+                       "got 'st\\xFFeps'"));
+}
+
+// A temporary folder that cannot take the composed scene (a full disk, here a file size limit of
+// 1 kB on this process): before, MuJoCo read an empty document and the error blamed the shipped
+// scene file ("XML_ERROR_EMPTY_DOCUMENT").
+TEST(BadInput, AFullTemporaryFolderIsSaidToBeNotTheSceneFile) {
+  const SceneConfig cfg = load_scene(kScenes + "tabletop.yaml");
+  const ObjectPool pool = load_pool(cfg.pool_file);
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    signal(SIGXFSZ, SIG_IGN);  // a write past the limit fails with EFBIG instead of a signal
+    const rlimit lim{1024, 1024};
+    setrlimit(RLIMIT_FSIZE, &lim);
+    std::string msg = "no error";
+    try {
+      World w(cfg, pool, 1, WorldOptions{});
+    } catch (const Error& e) {
+      msg = e.what();
+    }
+    (void)!write(fds[1], msg.data(), msg.size());
+    _exit(0);
+  }
+  close(fds[1]);
+  std::string msg;
+  char buf[4096];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) msg.append(buf, static_cast<size_t>(n));
+  close(fds[0]);
+  waitpid(pid, nullptr, 0);
+  EXPECT_TRUE(mentions(msg, "cannot write the composed scene MJCF",
+                       "is the temporary folder full or read-only?"));
+  EXPECT_EQ(msg.find("XML_ERROR"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find(cfg.file), std::string::npos) << msg;
 }

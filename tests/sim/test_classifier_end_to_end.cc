@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "../test_support.h"
 #include "vgrasp/core/classifier.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/sim/training_data.h"
@@ -15,7 +16,7 @@ using namespace vgrasp;
 namespace fs = std::filesystem;
 
 TEST(ClassifierEndToEnd, CppInferenceMatchesPyTorchOnAFixedBatch) {
-  const fs::path dir = fs::temp_directory_path() / "vgrasp_e2e";
+  const fs::path dir = vgrasp::test::temp_dir() / "vgrasp_e2e";
   fs::create_directories(dir);
   sim::TrainingDataParams p;
   p.scene_files = {std::string(VGRASP_SOURCE_DIR) + "/scenes/tabletop.yaml",

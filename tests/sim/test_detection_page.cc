@@ -279,7 +279,7 @@ int pcd_points(const fs::path& f) {
 }  // namespace
 
 TEST(DetectionPage, ChromiumShowsEveryPoseUnderTheStageTheTrialRecordCounts) {
-  const fs::path out = fs::temp_directory_path() / ("vgrasp-pages-" + std::to_string(getpid()));
+  const fs::path out = vgrasp::test::temp_dir() / ("vgrasp-pages-" + std::to_string(getpid()));
   fs::remove_all(out);
   const fs::path exp = out / "exp";
   const Shell run = shell(std::string(VGRASP_BINARY) +
@@ -394,7 +394,7 @@ TEST(DetectionPage, ChromiumShowsEveryPoseUnderTheStageTheTrialRecordCounts) {
 }
 
 TEST(DetectionPage, PerceivePageCountsTheMapsPcdFilesAndAllNPoses) {
-  const fs::path out = fs::temp_directory_path() / ("vgrasp-perceive-" + std::to_string(getpid()));
+  const fs::path out = vgrasp::test::temp_dir() / ("vgrasp-perceive-" + std::to_string(getpid()));
   fs::remove_all(out);
   const Shell run = shell(std::string(VGRASP_BINARY) +
                           " perceive --scene steps --cameras 2 "
@@ -422,7 +422,7 @@ TEST(DetectionPage, PerceivePageCountsTheMapsPcdFilesAndAllNPoses) {
 }
 
 TEST(DetectionPage, WithoutThreeJsNothingIsWrittenAndTheErrorNamesThePackage) {
-  const fs::path out = fs::temp_directory_path() / ("vgrasp-nothree-" + std::to_string(getpid()));
+  const fs::path out = vgrasp::test::temp_dir() / ("vgrasp-nothree-" + std::to_string(getpid()));
   fs::remove_all(out);
   const Shell run = shell("VGRASP_THREE_DIR=/nonexistent " + std::string(VGRASP_BINARY) +
                           " perceive --scene steps --seed 23 --out " + (out / "files").string() +
@@ -444,7 +444,7 @@ TEST(DetectionPage, WithoutThreeJsNothingIsWrittenAndTheErrorNamesThePackage) {
 }
 
 TEST(DetectionPage, ABadSelectionIsOneClearErrorBeforeAnyTrial) {
-  const fs::path out = fs::temp_directory_path() / ("vgrasp-badhtml-" + std::to_string(getpid()));
+  const fs::path out = vgrasp::test::temp_dir() / ("vgrasp-badhtml-" + std::to_string(getpid()));
   fs::remove_all(out);
   for (const char* bad : {"some", "1:x", "-1:0", "1:2:3"}) {
     const Shell run =

@@ -44,8 +44,7 @@ TEST(Experiment, SameSeedsAndConfigGiveTheSameTrialLogByteForByte) {
   const std::vector<bench::StageSpec> stages = {{"tabletop", 1, DetectorKind::VCloud}};
   std::string logs[2];
   for (int run = 0; run < 2; ++run) {
-    const fs::path out =
-        fs::temp_directory_path() / ("vgrasp_experiment_det" + std::to_string(run));
+    const fs::path out = vgrasp::test::temp_dir() / ("vgrasp_experiment_det" + std::to_string(run));
     fs::remove_all(out);
     EXPECT_EQ(bench::run_experiment(
                   stages, p, bench::classifier_detectors(ds),
@@ -83,7 +82,7 @@ TEST(Experiment, TheCommittedTable2RoundIsReproduced) {
   p.clearance = true;
   p.progress = false;
   const bench::StageSpec stage{"steps", 1, DetectorKind::VCloud};
-  const fs::path out = fs::temp_directory_path() / "vgrasp_experiment_table2_r0";
+  const fs::path out = vgrasp::test::temp_dir() / "vgrasp_experiment_table2_r0";
   fs::remove_all(out);
   bench::run_experiment(
       {stage}, p, bench::classifier_detectors(ds),

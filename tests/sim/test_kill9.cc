@@ -24,7 +24,7 @@ using vgrasp::test::read_text;
 // Its workers die with it (no orphan goes on writing
 // rounds a rerun would also run), and the rerun completes the same log as an uninterrupted run.
 TEST(Experiment, KillNineLeavesNoOrphansAndTheResumedLogIsTheSame) {
-  const fs::path base = fs::temp_directory_path() / ("vgrasp_kill9_" + std::to_string(getpid()));
+  const fs::path base = vgrasp::test::temp_dir() / ("vgrasp_kill9_" + std::to_string(getpid()));
   fs::remove_all(base);
   const fs::path killed = base / "killed", whole = base / "whole";
   const std::vector<std::string> args = {VGRASP_BINARY, "experiment", "--backgrounds", "tabletop",
@@ -57,8 +57,10 @@ TEST(Experiment, KillNineLeavesNoOrphansAndTheResumedLogIsTheSame) {
         n += e.path().extension() == ".jsonl";
     return n;
   };
-  for (int i = 0; i < 1200 && rounds_written() == 0; ++i) usleep(100000);
-  ASSERT_GT(rounds_written(), 0) << "no round was written in 120 s";
+  // Deadlines far above what the round takes (5 s in release, about 50 s under the sanitizers):
+  // they end a hung run, they do not measure it.
+  for (int i = 0; i < 4800 && rounds_written() == 0; ++i) usleep(100000);
+  ASSERT_GT(rounds_written(), 0) << "no round was written in 480 s";
   ASSERT_LT(rounds_written(), 4) << "the run finished before it could be killed";
   kill(pid, SIGKILL);
   waitpid(pid, nullptr, 0);
@@ -75,19 +77,19 @@ TEST(Experiment, KillNineLeavesNoOrphansAndTheResumedLogIsTheSame) {
     return n;
   };
   int left = orphans();
-  for (int i = 0; i < 50 && left > 0; ++i) {
+  for (int i = 0; i < 600 && left > 0; ++i) {
     usleep(100000);
     left = orphans();
   }
   EXPECT_EQ(left, 0) << "workers outlived the killed experiment";
   // A dying worker's command line reads empty before its files are closed: the folder's lock is
-  // the sure sign that none is left. It must come free within a few seconds.
+  // the sure sign that none is left. It must come free (in milliseconds; 60 s is the deadline).
   {
     const int fd = open((killed / ".lock").c_str(), O_RDWR);
     ASSERT_GE(fd, 0);
     bool free = false;
-    for (int i = 0; i < 100 && !(free = flock(fd, LOCK_EX | LOCK_NB) == 0); ++i) usleep(50000);
-    EXPECT_TRUE(free) << "the killed experiment's folder stayed locked for 5 s";
+    for (int i = 0; i < 1200 && !(free = flock(fd, LOCK_EX | LOCK_NB) == 0); ++i) usleep(50000);
+    EXPECT_TRUE(free) << "the killed experiment's folder stayed locked for 60 s";
     close(fd);
   }
   const int written = rounds_written();

@@ -44,18 +44,58 @@ std::string through_pty(const std::function<void()>& body) {
   return out;
 }
 
+// A clock the test moves by hand: no outcome below depends on how fast the machine is.
+struct FakeClock {
+  double now = 0;
+  vgrasp::ProgressLine::Clock clock() {
+    return [this] { return now; };
+  }
+};
+
+TEST(Progress, TheEtaExtrapolatesTheStepsMadeHereNotThoseFoundDone) {
+  FakeClock c;
+  vgrasp::ProgressLine p("experiment: round", 4, 10, false, 1, c.clock());  // 4 found done
+  EXPECT_EQ(p.line(""), "experiment: round 4/10  elapsed 0m00s");  // no step made: no ETA yet
+  c.now = 30;
+  p.step();
+  c.now = 60;
+  p.step();
+  // 2 steps in 60 s, 4 to go: 120 s (the 4 rounds found done cost nothing here).
+  EXPECT_EQ(p.line("x"), "experiment: round 6/10  x  elapsed 1m00s  ETA 2m00s");
+  c.now = 3725;  // 6 of them in 3725 s: the next 4 take 2483.3 s
+  p.step();
+  p.step();
+  p.step();
+  p.step();
+  EXPECT_EQ(p.line(""), "experiment: round 10/10  elapsed 1h02m");  // done: no ETA
+  vgrasp::ProgressLine q("r", 0, 3, false, 1, c.clock());
+  c.now += 1000;
+  q.step();
+  EXPECT_EQ(q.line(""), "r 1/3  elapsed 16m40s  ETA 33m20s");
+  c.now += 6000;
+  q.step();
+  EXPECT_EQ(q.line(""), "r 2/3  elapsed 1h56m  ETA 58m20s");
+}
+
 TEST(Progress, OnATerminalOneLineIsRewrittenInPlace) {
   const std::string t = through_pty([] {
-    vgrasp::ProgressLine p("experiment: round", 1, 4, true);  // one round found done
-    p.step("2 trials");
-    p.step("5 trials");
+    FakeClock c;
+    vgrasp::ProgressLine p("experiment: round", 1, 4, true, 1, c.clock());  // one round found done
+    c.now = 30;
+    p.step("2 trials");  // 1 made in 30 s, 2 to go
+    c.now = 45;
+    p.step("5 trials");  // 2 made in 45 s, 1 to go: 22.5 s, rounded up
+    c.now = 100;
     p.step("9 trials");
   });
   // Three rewrites of one line, each cleared to its end, then one newline at the end.
-  EXPECT_NE(t.find("\rexperiment: round 2/4  2 trials  elapsed 0m00s  ETA 0m00s\x1b[K"),
+  EXPECT_NE(t.find("\rexperiment: round 2/4  2 trials  elapsed 0m30s  ETA 1m00s\x1b[K"),
             std::string::npos)
       << t;
-  EXPECT_NE(t.find("\rexperiment: round 4/4  9 trials  elapsed 0m00s\x1b[K"), std::string::npos)
+  EXPECT_NE(t.find("\rexperiment: round 3/4  5 trials  elapsed 0m45s  ETA 0m23s\x1b[K"),
+            std::string::npos)
+      << t;
+  EXPECT_NE(t.find("\rexperiment: round 4/4  9 trials  elapsed 1m40s\x1b[K"), std::string::npos)
       << t;
   EXPECT_EQ(t.find("ETA", t.find("round 4/4")), std::string::npos) << "no ETA once done";
   size_t newlines = 0;
@@ -64,13 +104,17 @@ TEST(Progress, OnATerminalOneLineIsRewrittenInPlace) {
 }
 
 TEST(Progress, InALogEveryStepIsAPlainLine) {
-  const fs::path f = fs::temp_directory_path() / ("vgrasp_progress_" + std::to_string(getpid()));
+  const fs::path f = vgrasp::test::temp_dir() / ("vgrasp_progress_" + std::to_string(getpid()));
   const pid_t pid = fork();
   if (pid == 0) {
     freopen(f.c_str(), "w", stderr);
-    vgrasp::ProgressLine p("training data: round", 0, 3, true);
+    FakeClock c;
+    vgrasp::ProgressLine p("training data: round", 0, 3, true, 1, c.clock());
+    c.now = 3725;
     p.step();
+    c.now = 3800;
     p.step();
+    c.now = 3900;
     p.step();
     std::fflush(stderr);  // a file is buffered, and _exit flushes nothing
     _exit(0);
@@ -80,15 +124,17 @@ TEST(Progress, InALogEveryStepIsAPlainLine) {
   fs::remove(f);
   EXPECT_EQ(t.find('\r'), std::string::npos) << t;
   EXPECT_EQ(t.find("\x1b"), std::string::npos) << t;
-  EXPECT_NE(t.find("training data: round 1/3  elapsed 0m00s  ETA 0m00s\n"), std::string::npos) << t;
-  EXPECT_NE(t.find("training data: round 3/3  elapsed 0m00s\n"), std::string::npos) << t;
+  EXPECT_NE(t.find("training data: round 1/3  elapsed 1h02m  ETA 2h04m\n"), std::string::npos) << t;
+  EXPECT_NE(t.find("training data: round 2/3  elapsed 1h03m  ETA 31m40s\n"), std::string::npos)
+      << t;
+  EXPECT_NE(t.find("training data: round 3/3  elapsed 1h05m\n"), std::string::npos) << t;
 }
 
 // The experiment's line on a terminal: its last update states the trials and successes the log
 // holds.
 TEST(Progress, TheExperimentsLineOnATerminalSaysWhatTheLogHolds) {
   const fs::path dir =
-      fs::temp_directory_path() / ("vgrasp_progress_exp_" + std::to_string(getpid()));
+      vgrasp::test::temp_dir() / ("vgrasp_progress_exp_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string cmd = std::string(VGRASP_BINARY) +

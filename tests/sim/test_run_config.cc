@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../test_support.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/param_fields.h"
 #include "vgrasp/sim/run_config.h"
@@ -16,7 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string write(const std::string& name, const std::string& text) {
-  const fs::path d = fs::temp_directory_path() / "vgrasp_test_run_config";
+  const fs::path d = vgrasp::test::temp_dir() / "vgrasp_test_run_config";
   fs::create_directories(d);
   std::ofstream(d / name) << text;
   return (d / name).string();

@@ -6,6 +6,7 @@
 // same way, to the local file's bytes.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -34,14 +35,42 @@ int sh(const std::string& cmd, const fs::path& log) {
   return std::system((cmd + " > " + log.string() + " 2>&1").c_str());
 }
 
+// A process that stops the cluster when this one ends, however it ends (a crash, an abort, the
+// test timeout's kill): it waits on a pipe whose only writer is this process, and EOF comes when
+// the kernel closes it. The write end is close-on-exec, so no daemon or command holds it open.
+void stop_cluster_when_this_process_ends(const fs::path& cluster) {
+  const std::string stop =
+      kSource + "/tools/slurm_cluster.sh stop " + cluster.string() + " > /dev/null 2>&1";
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) return;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[1]);
+    // Off ctest's output pipes, which would otherwise stay open until the guard ends.
+    const int null = open("/dev/null", O_RDWR);
+    dup2(null, 0);
+    dup2(null, 1);
+    dup2(null, 2);
+    setsid();  // not in the test's process group: a kill of the group still leaves the guard
+    char c;
+    while (read(fds[0], &c, 1) > 0) {
+    }
+    execl("/bin/sh", "sh", "-c", stop.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(fds[0]);
+  // fds[1] stays open, unwritten, for this process's lifetime.
+}
+
 class Slurm : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("vgrasp_slurm_" + std::to_string(::getpid()));
+    dir_ = vgrasp::test::temp_dir() / ("vgrasp_slurm_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     const std::string start =
         kSource + "/tools/slurm_cluster.sh start " + (dir_ / "cluster").string();
+    stop_cluster_when_this_process_ends(dir_ / "cluster");
     started_ = sh(start, dir_ / "cluster.txt") == 0;
     setenv("SLURM_CONF", (dir_ / "cluster" / "slurm.conf").c_str(), 1);
   }

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "../test_support.h"
 #include "vgrasp/core/error.h"
 #include "vgrasp/sim/training_data.h"
 
@@ -56,7 +57,7 @@ TEST(TrainingData, ATinyRunWritesImagesAndBothLabelsToHdf5) {
   p.candidates_per_round = 6;
   p.candidates = 2400;  // 300 samples x 8 orientations
   p.progress = false;
-  const auto path = (std::filesystem::temp_directory_path() / "vgrasp_training_test.h5").string();
+  const auto path = (vgrasp::test::temp_dir() / "vgrasp_training_test.h5").string();
   const TrainingDataStats st = generate_training_data(p, path);
   EXPECT_EQ(st.rounds, 2);
   ASSERT_EQ(st.examples, 12);

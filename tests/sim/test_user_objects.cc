@@ -78,7 +78,7 @@ void write_object(const fs::path& dir, double w, double d, double h) {
 class PublishedObjects : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
+    dir_ = vgrasp::test::temp_dir() /
            ("vgrasp_objects_" + std::to_string(::getpid()) + "_" +
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
@@ -253,7 +253,7 @@ TEST_F(PublishedObjects, ProblemsAreNamedAndTheCheckSaysWhatIsUsed) {
 // 50, 15, 15 mm; capsule_long: radius 12, half length 45 mm -> 24 x 24 x 114 mm), and no warning —
 // every object fits the KG-2 in some orientation (models/objects/README.md).
 TEST(ObjectsCheck, TheShippedPoolFitsTheGripperAndItsSizesAreRight) {
-  const fs::path out = fs::temp_directory_path() / ("vgrasp_check_" + std::to_string(::getpid()));
+  const fs::path out = vgrasp::test::temp_dir() / ("vgrasp_check_" + std::to_string(::getpid()));
   const std::string cmd = std::string(VGRASP_BINARY) + " objects check " + kSource +
                           "/models/objects/pool.yaml > " + out.string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << test::read_text(out);
@@ -276,7 +276,7 @@ namespace {
 // short experiment: its grasps are planned, executed and scored like the built-in detectors'.
 TEST(ExternalDetectorExperiment, TheExampleDetectorsGraspsAreExecutedAndScored) {
   const fs::path dir =
-      fs::temp_directory_path() / ("vgrasp_external_experiment_" + std::to_string(::getpid()));
+      vgrasp::test::temp_dir() / ("vgrasp_external_experiment_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string external =

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../test_support.h"
 #include "vgrasp/sim/world.h"
 
 using namespace vgrasp::sim;
@@ -94,7 +95,7 @@ TEST(World, BackgroundsDifferAsFigure12Says) {
 }
 
 TEST(World, UserMeshAndMjcfObjectsJoinARound) {
-  const fs::path dir = fs::temp_directory_path() / "vgrasp_test_user_objects";
+  const fs::path dir = vgrasp::test::temp_dir() / "vgrasp_test_user_objects";
   fs::create_directories(dir);
   // A 40 x 30 x 20 mm box as an OBJ, in millimetres (scale 0.001).
   std::ofstream(dir / "brick.obj") << "v -20 -15 -10\nv 20 -15 -10\nv 20 15 -10\nv -20 15 -10\n"

@@ -100,7 +100,7 @@ bench::ExperimentParams experiment_params(const Options& o) {
   p.protocol = bench::protocol_from_name(o.text("--protocol").value_or("paper"));
   p.rounds = static_cast<int>(o.integer("--rounds", 1, 1000).value_or(o.flag("--full") ? 10 : 2));
   p.trials = static_cast<int>(o.integer("--trials", 1, 1000).value_or(10));
-  p.first_seed = o.seed("--seed").value_or(1000);
+  p.first_seed = o.first_seed("--seed", 1000, p.rounds);
   p.jobs = static_cast<int>(o.integer("--jobs", 1, 64).value_or(1));
   p.skip_background = o.flag("--skip-background");
   p.clearance = o.flag("--clearance");
@@ -347,6 +347,7 @@ int run(const Options& o) {
 
 int run_table2(const Options& o) {
   const std::string out = o.text("--out").value_or("results/experiment");
+  bench::verify_experiment_folder(out);
   write_tables(out);
   // The index follows the tables (and the figures plot_results.py has drawn since).
   if (o.flag("--html") || fs::is_directory(fs::path(out) / "html")) {

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 
 #include "vgrasp/core/error.h"
 
@@ -85,6 +86,18 @@ std::optional<uint64_t> Options::seed(const char* name, uint64_t lo) const {
     throw Error(std::string(name) + ": expected an integer seed in " + std::to_string(lo) +
                 "..2^64-1, got '" + *v + "'");
   return x;
+}
+
+uint64_t Options::first_seed(const char* name, uint64_t fallback, long long count,
+                             uint64_t lo) const {
+  const uint64_t s = seed(name, lo).value_or(fallback);
+  const uint64_t last_allowed =
+      std::numeric_limits<uint64_t>::max() - static_cast<uint64_t>(count > 1 ? count - 1 : 0);
+  if (s > last_allowed)
+    throw Error(std::string(name) + ": " + std::to_string(s) + " with " + std::to_string(count) +
+                " rounds: the last round's seed would pass 2^64-1; expected at most " +
+                std::to_string(last_allowed));
+  return s;
 }
 
 std::optional<double> Options::number(const char* name, double lo, double hi) const {

@@ -28,6 +28,9 @@ class Options {
   // Checked integers and numbers: "--rounds: expected an integer in 1..1000, got 'x'".
   std::optional<long long> integer(const char* name, long long lo, long long hi) const;
   std::optional<uint64_t> seed(const char* name, uint64_t lo = 0) const;
+  // The first of `count` consecutive seeds S, S+1, ... (rounds): the default when not given; the
+  // last may not pass 2^64 - 1 (it would wrap around to seed 0).
+  uint64_t first_seed(const char* name, uint64_t fallback, long long count, uint64_t lo = 0) const;
   std::optional<double> number(const char* name, double lo, double hi) const;
   // Comma-separated lists.
   std::optional<std::vector<std::string>> list(const char* name) const;

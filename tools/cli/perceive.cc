@@ -161,7 +161,7 @@ int run_perceive(const Options& o) {
 // what reaches the classifier for both methods, as shares of N (paper §4.6).
 int run_report(const Options& o) {
   const int rounds = static_cast<int>(o.integer("--rounds", 1, 1000).value_or(5));
-  const uint64_t first = o.seed("--seed").value_or(1);
+  const uint64_t first = o.first_seed("--seed", 1, rounds);
   const double height = o.number("--completeness-height", 0.01, 1.0).value_or(0.1);
   const PerceptionParams pp = perception_params(o);
   sim::EglContext egl;

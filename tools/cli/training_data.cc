@@ -63,8 +63,8 @@ int run(const Options& o) {
   sim::TrainingDataParams p;
   for (const char* name : {"steps", "pillars", "tabletop"})
     p.scene_files.push_back(scene_path(name));
-  p.first_seed = o.seed("--seed", kFirstTrainingSeed).value_or(kFirstTrainingSeed);
   p.rounds = static_cast<int>(o.integer("--rounds", 1, 100000).value_or(5));
+  p.first_seed = o.first_seed("--seed", kFirstTrainingSeed, p.rounds, kFirstTrainingSeed);
   p.candidates_per_round = static_cast<int>(o.integer("--per-round", 1, 100000).value_or(40));
   if (const auto f = o.text("--config")) {
     const sim::RunConfig rc = sim::load_run_config(*f);

@@ -77,14 +77,19 @@ const ObjectSpec& ObjectPool::find(const std::string& name) const {
 }
 
 MeshData load_mesh(const std::string& path, double scale) {
-  if (const std::string why = why_missing(path); !why.empty())
+  if (const std::string why = why_not_file(path); !why.empty())
     throw input_error(path, "", "mesh file " + why);
   Assimp::Importer imp;
   const aiScene* sc = imp.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                              aiProcess_PreTransformVertices);
-  if (!sc || !sc->mRootNode || sc->mNumMeshes == 0)
+  if (!sc || !sc->mRootNode || sc->mNumMeshes == 0) {
+    const std::string why = imp.GetErrorString();
     throw input_error(path, "",
-                      std::string("assimp cannot read this mesh: ") + imp.GetErrorString());
+                      "assimp cannot read this mesh: " +
+                          (why.empty() ? std::string("it holds no triangles assimp can read "
+                                                     "(expected an OBJ, STL or PLY mesh)")
+                                       : why));
+  }
   MeshData md;
   for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi) {
     const aiMesh* m = sc->mMeshes[mi];

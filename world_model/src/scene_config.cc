@@ -1,5 +1,6 @@
 #include "vgrasp/world_model/scene_config.h"
 
+#include <cstdio>
 #include <filesystem>
 
 #include "vgrasp/core/error.h"
@@ -26,6 +27,21 @@ Eigen::Isometry3d CameraSpec::T_world_cam() const {
 
 namespace {
 
+// A name as it can be printed in an error: bytes outside printable ASCII as \xNN.
+std::string printable(const std::string& s) {
+  std::string o;
+  for (unsigned char c : s) {
+    if (c >= 0x20 && c < 0x7f) {
+      o += static_cast<char>(c);
+    } else {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02X", c);
+      o += b;
+    }
+  }
+  return o.size() > 80 ? o.substr(0, 80) + "..." : o;
+}
+
 std::string resolve(const fs::path& dir, const std::string& p) {
   const fs::path q = fs::path(p).is_absolute() ? fs::path(p) : dir / p;
   return fs::absolute(q).lexically_normal().string();
@@ -38,6 +54,7 @@ void load_rig(const std::string& path, SceneConfig& cfg) {
 }
 
 void rig_from_yaml(const std::string& path, SceneConfig& cfg) {
+  cfg.rig_file = path;
   YAML::Node r = load_yaml_map(path, "rig");
   check_keys(r, path, "", {"robot", "cameras", "box", "sensor", "field_mjcf"});
   const fs::path dir = fs::path(path).parent_path();
@@ -72,6 +89,14 @@ void rig_from_yaml(const std::string& path, SceneConfig& cfg) {
     const double z = yu::positive(c, "z", path, f);
     cs.target = yu::get_vec3(c, "target", path, f, Eigen::Vector3d::Zero());
     cs.position = Eigen::Vector3d(dist * std::cos(az), dist * std::sin(az), z);
+    if ((cs.target - cs.position).norm() < 1e-3) {
+      char b[160];
+      std::snprintf(b, sizeof b,
+                    "equals the camera's position (%.3f, %.3f, %.3f) m from distance, azimuth "
+                    "and z; expected the point the camera looks at",
+                    cs.position.x(), cs.position.y(), cs.position.z());
+      throw input_error(path, f + ".target", b);
+    }
     cs.fovy = yu::positive(c, "fovy", path, f);
     if (cs.fovy >= M_PI) throw input_error(path, f + ".fovy", "expected radians in (0, pi)");
     const auto res = yu::get_ints(c, "resolution", path, f, 2, 16, 4096);  // [width, height] px
@@ -103,6 +128,14 @@ static SceneConfig scene_from_yaml(const std::string& path) {
   if (n["field"]) check_keys(n["field"], path, "field", {"size"});
   const fs::path dir = fs::path(path).parent_path();
   cfg.name = yu::get_string(n, "name", path, "");
+  // The name makes stage ids, round file names and trial-log fields: plain characters only.
+  if (cfg.name.empty() || cfg.name.size() > 64 ||
+      cfg.name.find_first_not_of(
+          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") != std::string::npos)
+    throw input_error(path, "name",
+                      "expected 1 to 64 letters, digits, '.', '_' or '-' (it names the stage and "
+                      "its round files), got '" +
+                          printable(cfg.name) + "'");
   cfg.pool_file = resolve(dir, yu::get_string(n, "pool", path, ""));
   cfg.objects_per_round = yu::get_int(n, "objects_per_round", path, "", cfg.objects_per_round);
   if (cfg.objects_per_round < 0 || cfg.objects_per_round > 40)

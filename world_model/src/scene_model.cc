@@ -4,7 +4,9 @@
 
 #include <unistd.h>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -36,7 +38,11 @@ struct TempDir {
   fs::path path;
   TempDir() {
     std::string tmpl = (fs::temp_directory_path() / "vgrasp-mjcf-XXXXXX").string();
-    if (!mkdtemp(tmpl.data())) throw Error("cannot create a temporary folder for the scene MJCF");
+    if (!mkdtemp(tmpl.data()))
+      throw Error(tmpl + ": cannot create a temporary folder for the scene MJCF (" +
+                  std::strerror(errno) +
+                  "; is the temporary folder full or read-only? TMPDIR "
+                  "chooses another)");
     path = tmpl;
   }
   ~TempDir() {
@@ -44,6 +50,18 @@ struct TempDir {
     fs::remove_all(path, ec);
   }
 };
+
+// A file of the temporary folder, checked: a full disk must not reach MuJoCo as an empty document
+// that it would blame on the scene file.
+void write_temp(const fs::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  f.flush();
+  if (!f)
+    throw Error(path.string() + ": cannot write the composed scene MJCF (" + std::strerror(errno) +
+                "; is the temporary folder full or read-only? TMPDIR "
+                "chooses another)");
+}
 
 std::string read_text(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
@@ -230,7 +248,7 @@ void copy_include(const std::string& file, const fs::path& dir, const std::strin
   const size_t a = text.find("<keyframe>"), b = text.find("</keyframe>");
   if (drop_keyframe && a != std::string::npos && b != std::string::npos && b > a)
     text.erase(a, b + std::string("</keyframe>").size() - a);
-  std::ofstream(dir / name) << text;
+  write_temp(dir / name, text);
 }
 
 }  // namespace
@@ -428,7 +446,7 @@ SceneModel::SceneModel(const SceneConfig& cfg, const ObjectPool& pool, uint64_t 
   I.blocks = background_blocks(cfg, seed);
   I.xml = I.compose(chosen, opt, tmp.path);
   const std::string scene_path = (tmp.path / "scene.xml").string();
-  std::ofstream(scene_path) << I.xml;
+  write_temp(scene_path, I.xml);
   {
     char err[1024] = "";
     mjModel* m = mj_loadXML(scene_path.c_str(), nullptr, err, sizeof err);

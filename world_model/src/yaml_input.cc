@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "vgrasp/core/path_check.h"
 
@@ -11,6 +13,46 @@ namespace vgrasp::world_model {
 // Scene, rig, pool, configuration and hardware files are a few kB; yaml-cpp builds a node tree of
 // ~80 bytes per byte read (a 50 MB file took 4 GB), so anything this large is a mistake.
 constexpr std::uintmax_t kMaxYamlBytes = 4u << 20;
+
+namespace {
+
+// yaml-cpp gives up on deeply nested flow collections with "bad file" and no reason; a vgrasp
+// file nests a few levels, so anything deeper than this is a mistake, said as one.
+constexpr int kMaxFlowDepth = 64;
+
+void check_flow_depth(const std::string& t, const std::string& path) {
+  int depth = 0, line = 1, column = 0;
+  char quote = 0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    const char c = t[i];
+    ++column;
+    if (c == '\n') {
+      ++line;
+      column = 0;
+      if (quote == 0) continue;
+    }
+    if (quote) {
+      if (c == quote && !(quote == '"' && i > 0 && t[i - 1] == '\\')) quote = 0;
+      continue;
+    }
+    if (c == '#' && (i == 0 || t[i - 1] == ' ' || t[i - 1] == '\t' || t[i - 1] == '\n')) {
+      while (i + 1 < t.size() && t[i + 1] != '\n') ++i;  // a comment, to its line's end
+      continue;
+    }
+    if ((c == '"' || c == '\'') && depth > 0) quote = c;
+    if (c == '[' || c == '{') {
+      if (++depth > kMaxFlowDepth)
+        throw input_error(path + ":" + std::to_string(line), "",
+                          "brackets nested more than " + std::to_string(kMaxFlowDepth) +
+                              " levels deep (at column " + std::to_string(column) +
+                              "); expected a vgrasp file, which nests a few levels");
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+}  // namespace
 
 YAML::Node load_yaml_map(const std::string& path, const std::string& what) {
   if (const std::string why = why_missing(path); !why.empty())
@@ -22,9 +64,14 @@ YAML::Node load_yaml_map(const std::string& path, const std::string& what) {
     throw input_error(path, "",
                       "a " + what + " file of " + std::to_string(size >> 20) +
                           " MiB; expected at most 4 MiB (is this the right file?)");
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) throw input_error(path, "", "cannot read the " + what + " file");
+  check_flow_depth(text.str(), path);
   YAML::Node n;
   try {
-    n = YAML::LoadFile(path);
+    n = YAML::Load(text.str());
   } catch (const YAML::Exception& e) {
     throw input_error(path, "", "malformed YAML (" + std::string(e.what()) + ")");
   }

@@ -21,7 +21,10 @@ namespace vgrasp::bench {
 struct ExternalDetectorSpec {
   std::string name;             // is_external_detector_name: "ext-mine"
   std::string command;          // run as `/bin/sh -c "exec COMMAND"` in the current folder
-  double reply_timeout = 60.0;  // s for "ready" and for each observation's reply
+  double reply_timeout = 60.0;  // s for each observation's reply (--external-timeout)
+  // s for its "ready" line after start: a learned detector may load its weights first, and a
+  // reply timeout of a second must not also cover Python's imports.
+  double start_timeout = 120.0;
 };
 
 // "ext-mine=python3 my_detector.py" -> {name, command}; throws naming the option's text.

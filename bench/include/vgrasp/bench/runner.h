@@ -57,9 +57,10 @@ std::string folder_for(const std::string& out, const Manifest& now);
 
 // Which part of an experiment this process does (issue 17: Slurm array tasks share one --out).
 // The (round, stage) pairs in round-major order are cut into `tasks` contiguous blocks (a block
-// of rounds of every stage); this process runs block `task` (rounds already in OUT/rounds are skipped) and merges only when
-// `merge`; with `merge_only` it runs nothing and merges, refusing while a round is missing.
-// Tasks hold the folder's lock shared (they are one run), everything else exclusive.
+// of rounds of every stage); this process runs block `task` (rounds already in OUT/rounds are
+// skipped) and merges only when `merge`; with `merge_only` it runs nothing and merges, refusing
+// while a round is missing. Tasks hold the folder's lock shared (they are one run), everything else
+// exclusive.
 struct RunPart {
   int task = 0, tasks = 1;
   bool merge = true;
@@ -85,13 +86,22 @@ std::vector<RoundState> experiment_status(const std::string& out);
 void prepare_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,
                         const std::string& out, const Manifest& manifest = {});
 
+// Checks an experiment folder before Table 2 is made from it again (vgrasp table2): every record
+// of OUT/trials.jsonl is of a stage in OUT/plan.json; where OUT/rounds holds the plan's round
+// files, each matches its digest and the settings of OUT/manifest.json, and OUT/trials.jsonl and
+// OUT/timings.jsonl are their merge. Throws naming the file and line of the first problem. A folder
+// without a plan (a published log: trials.jsonl and timings.jsonl alone) is read as it is.
+void verify_experiment_folder(const std::string& out);
+
 // Runs every (stage, round) not already in OUT/rounds, then writes OUT/trials.jsonl and
 // OUT/timings.jsonl. Returns the number of rounds run now (0: everything was in the log).
 //  - OUT/manifest.json is written before the first round; a rerun whose manifest differs is
 //    refused with the keys that differ (use another --out);
 //  - OUT/.lock is held (flock) for the whole run: a second run into the folder is refused;
 //  - every round file found is validated (complete, parseable, its stage and round); a bad one is
-//    run again, with a line on stderr saying so;
+//    run again, with a line on stderr saying so; one whose last line, its digest (a hash of each
+//    line before it and of the settings it ran with), does not match is an error naming the file
+//    and line: an edited record or manifest never reaches the merged log;
 //  - round files are named from the stage with anything but [A-Za-z0-9._-] replaced, so every
 //    file stays under OUT/rounds whatever the background's name.
 int run_experiment(const std::vector<StageSpec>& stages, const ExperimentParams& p,

@@ -16,9 +16,11 @@ void commit_tmp(const std::string& tmp_path, const std::string& path);
 
 // An output folder written whole or not at all. Files are written into a private sibling,
 // OUT.partial.XXXXXX (same filesystem, so renames are atomic); commit() moves them into OUT: the
-// whole folder in one rename when OUT does not exist yet, otherwise file by file (each rename
-// atomic; OUT's other files are kept, so `--out .` never loses anything). Without commit() — an
-// error, an exception — the destructor removes the staging folder and OUT is untouched.
+// whole folder in one rename when OUT does not exist yet, otherwise as one transaction, file by
+// file, each file it replaces moved aside first into OUT.replaced.XXXXXX and put back if any
+// later file fails (OUT's other files are kept, so `--out .` never loses anything; a failure
+// leaves OUT exactly as it was). Without commit() — an error, an exception — the destructor
+// removes the staging folder and OUT is untouched.
 class StagedFolder {
  public:
   explicit StagedFolder(std::string out);

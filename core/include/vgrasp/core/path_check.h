@@ -16,4 +16,13 @@ inline std::string why_missing(const std::string& path) {
   return ec ? "cannot be looked up (" + ec.message() + ")" : "not found";
 }
 
+// "" when `path` is a file one can read (or a link to one); otherwise why not: as why_missing, or
+// "is a folder, expected a file".
+inline std::string why_not_file(const std::string& path) {
+  if (std::string why = why_missing(path); !why.empty()) return why;
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return "is a folder, expected a file";
+  return "";
+}
+
 }  // namespace vgrasp

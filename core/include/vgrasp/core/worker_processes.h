@@ -14,7 +14,10 @@ namespace vgrasp {
 // process (not those found done). `detail` is the caller's running summary (trials, success).
 class ProgressLine {
  public:
-  ProgressLine(std::string what, int done, int total, bool enabled, int every = 1);
+  // Seconds on a monotonic clock; the steady clock unless a test injects its own.
+  using Clock = std::function<double()>;
+  ProgressLine(std::string what, int done, int total, bool enabled, int every = 1,
+               Clock clock = {});
   ~ProgressLine();  // ends the terminal line
   ProgressLine(const ProgressLine&) = delete;
   ProgressLine& operator=(const ProgressLine&) = delete;
@@ -26,7 +29,8 @@ class ProgressLine {
   std::string what_;
   int done_, total_, every_, first_done_;
   bool enabled_, tty_;
-  double t0_;  // seconds, steady clock
+  Clock clock_;
+  double t0_;  // seconds on clock_
 };
 
 // Runs work(j, tick) for j = 0..jobs-1, each in its own forked process; every tick() a worker makes

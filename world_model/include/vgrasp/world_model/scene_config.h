@@ -108,6 +108,7 @@ struct SettleParams {
 struct SceneConfig {
   std::string file;                      // the YAML it came from
   std::string name;                      // "steps", "pillars", "tabletop", ...
+  std::string rig_file;                  // the rig YAML it names (cameras, robot, sensor)
   std::string pool_file;                 // absolute
   std::string robot_file;                // absolute MJCF of the arm
   std::string hand_file;                 // absolute MJCF of the free-floating gripper (labelling)
