@@ -5,11 +5,12 @@ include(GoogleTest)
 # the suites where a memory error in vgrasp's own code can hide: every reader of input (scene,
 # rig, pool and mesh files, configurations, the command line, PCD, ONNX, the external detector's
 # replies), the core (steps I-VII), the protocol and the experiment folder, the depth images
-# (rendering, noise) and the calibration, plus the fuzz targets (tests/fuzz). Not the suites that
-# run the same code again as whole simulated experiments (Slurm, Chromium, the fast paths, kill -9,
-# training data, holding, the ROS end-to-end runs): they pass in the release suite, and under the
-# sanitizers they took 25 of CI's minutes. docs/ci.md has each suite's time in both builds.
-# This file defines those; whole_runs.cmake the others, for the release build only.
+# (rendering, noise), one grasp executed and labelled, the arm's kinematics and the calibration,
+# plus the fuzz targets (tests/fuzz). Not the suites that run the same code again as whole
+# simulated experiments (Slurm, Chromium, the fast paths, kill -9, training data, holding, the
+# ROS end-to-end runs): they pass in the release suite, and under the sanitizers they took 25 of
+# CI's minutes. docs/ci.md has each suite's time in both builds.
+# This file defines those; whole_runs.cmake the others, for the release build.
 
 # Per-test time limit (s). Under ASan + UBSan + coverage instrumentation the simulation-heavy
 # suites run ~10x slower (FastPaths.ChooseTheSameGrasp...: 54 s release, > 600 s sanitize).
@@ -68,13 +69,25 @@ target_link_libraries(test_cli_options PRIVATE GTest::gtest_main vgrasp_core)
 target_compile_definitions(test_cli_options PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
 gtest_discover_tests(test_cli_options DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
 
+# Grasp execution, the arm's kinematics, the physics label and oracle: vgrasp's own contact and
+# joint-array code, in short runs of one grasp each.
+vgrasp_test(test_physics_label sim/test_physics_label.cc)
+vgrasp_test(test_oracle sim/test_oracle.cc)
+vgrasp_test(test_arm sim/test_arm.cc)
+vgrasp_test(test_execution sim/test_execution.cc)
+
 if(VGRASP_SANITIZE)
   # What the sanitize preset builds: these suites and the fuzz targets, not the whole tree.
   add_custom_target(vgrasp_sanitize_suites)
   add_dependencies(vgrasp_sanitize_suites test_core test_noise test_robot test_world test_render
                    test_bad_input test_ground_truth test_run_config test_calibration test_protocol
-                   test_external_detector test_cli_options)
-else()
+                   test_external_detector test_cli_options test_physics_label test_oracle test_arm
+                   test_execution)
+endif()
+# The whole runs: always in the release build; under the sanitizers only when asked
+# (-DVGRASP_SANITIZE_WHOLE=ON, then `cmake --build` without the preset's target: the whole tree).
+option(VGRASP_SANITIZE_WHOLE "Also build and run the whole-run suites under the sanitizers" OFF)
+if(NOT VGRASP_SANITIZE OR VGRASP_SANITIZE_WHOLE)
   include(whole_runs.cmake)
 endif()
 

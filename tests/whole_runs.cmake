@@ -1,17 +1,13 @@
 # The suites the release build runs besides those of CMakeLists.txt: each plays whole simulated
 # rounds or experiments (or drives Chromium, Slurm, ROS), so under the sanitizers they would run
 # the code the sanitized suites cover again, for most of CI's time (docs/ci.md).
-vgrasp_test(test_physics_label sim/test_physics_label.cc)
-vgrasp_test(test_oracle sim/test_oracle.cc)
 # Suites that read the HDF5 files back with the real library.
 foreach(t test_training_data test_classifier_end_to_end)
   vgrasp_test(${t} sim/${t}.cc)
   target_link_libraries(${t} PRIVATE ${HDF5_C_LIBRARIES})
   target_include_directories(${t} PRIVATE ${HDF5_C_INCLUDE_DIRS})
 endforeach()
-vgrasp_test(test_arm sim/test_arm.cc)
 vgrasp_test(test_fast_paths sim/test_fast_paths.cc)
-vgrasp_test(test_execution sim/test_execution.cc)
 vgrasp_test(test_experiment sim/test_experiment.cc)
 target_link_libraries(test_experiment PRIVATE nlohmann_json::nlohmann_json)
 # Published object sets; runs the command line for a round and `objects check`.
