@@ -15,8 +15,10 @@ if [ "${1:-}" = "--main" ]; then
   shift
 fi
 preset=${1:-release}
-installed=$(./tools/setup.sh "$profile" | tee /dev/stderr | grep -c '^setup.sh: installed' || true)
-if [ ! -f "build/$preset/build.ninja" ] || [ "$installed" != 0 ]; then
+setup_log=$(mktemp)
+trap 'rm -f "$setup_log"' EXIT
+./tools/setup.sh "$profile" | tee "$setup_log"
+if [ ! -f "build/$preset/build.ninja" ] || grep -q '^setup.sh: installed' "$setup_log"; then
   cmake --preset "$preset" >/dev/null
 fi
 cmake --build --preset "$preset" "${targets[@]}"
