@@ -513,7 +513,10 @@ void verify_experiment_folder(const std::string& out) {
           c = '_';
       const std::string f = (dir / "rounds" / (fid + "_r" + std::to_string(k) + ".jsonl")).string();
       std::ifstream in(f);
-      if (!in) throw input_error(f, "", "missing: the plan has this round and trials.jsonl exists");
+      if (!in)
+        throw input_error(f, "",
+                          "missing: the folder's plan.json has this round (a run not finished?); "
+                          "run the same experiment command again to finish and merge it");
       std::string head;
       std::getline(in, head);
       const TrialRecord r = trial_record_from_json(head, f, 1);

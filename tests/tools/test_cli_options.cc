@@ -79,3 +79,27 @@ TEST(CliOptions, UsageIsTheTable) {
   EXPECT_NE(u.find("rounds per stage (default 2)"), std::string::npos);
   EXPECT_NE(u.find("sum to 1"), std::string::npos);  // continuation lines kept
 }
+
+// Round k's seed is S + k: a first seed whose last round would pass 2^64 - 1 is an error (before,
+// --seed 18446744073709551615 --rounds 2 ran its second round on seed 0).
+TEST(CliOptions, AFirstSeedWhoseRoundsWouldWrapAroundIsAnError) {
+  EXPECT_EQ(error_of([] {
+              parse({"--seed", "18446744073709551615"}).first_seed("--seed", 1000, 2);
+            }),
+            "--seed: 18446744073709551615 with 2 rounds: the last round's seed would pass 2^64-1; "
+            "expected at most 18446744073709551614");
+  EXPECT_EQ(parse({"--seed", "18446744073709551614"}).first_seed("--seed", 1000, 2),
+            18446744073709551614ull);
+  EXPECT_EQ(parse({"--seed", "18446744073709551615"}).first_seed("--seed", 1000, 1),
+            18446744073709551615ull);
+  EXPECT_EQ(parse({}).first_seed("--seed", 1000, 10), 1000u);  // not given: the default
+  // The default is checked too, and a lower bound still applies.
+  EXPECT_NE(error_of([] {
+              parse({}).first_seed("--seed", 18446744073709551615ull, 3);
+            }).find("the last round's seed would pass 2^64-1"),
+            std::string::npos);
+  EXPECT_NE(error_of([] {
+              parse({"--seed", "5"}).first_seed("--seed", 100000, 1, 100000);
+            }).find("--seed: expected an integer seed in 100000..2^64-1, got '5'"),
+            std::string::npos);
+}
