@@ -220,6 +220,7 @@ class RoundPlay {
       rec.label_physics = a.label_physics;
       rec.label_geometric = a.label_geometric;
       rec.label_physics_outcome = a.label_physics_outcome;
+      rec.carry = a.carry;
       if (a.planning_failure()) {
         rec.event = TrialEvent::PlanningFailure;
         trial_over = detection + 1 >= p_.max_planning_failures;

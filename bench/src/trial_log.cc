@@ -160,6 +160,7 @@ json to_json(const TrialRecord& r) {
     if (r.label_physics >= 0) j["label_physics"] = r.label_physics;
     if (r.label_geometric >= 0) j["label_geometric"] = r.label_geometric;
     if (!r.label_physics_outcome.empty()) j["label_physics_outcome"] = r.label_physics_outcome;
+    if (!r.carry.empty()) j["carry"] = r.carry;
     if (r.event == TrialEvent::Attempt) j["success"] = r.success;
   }
   j["objects_in_field"] = r.objects_in_field;
@@ -247,6 +248,7 @@ TrialRecord trial_record_from_json(const std::string& line, const std::string& f
       r.label_physics = j.value("label_physics", -1);
       r.label_geometric = j.value("label_geometric", -1);
       r.label_physics_outcome = j.value("label_physics_outcome", std::string());
+      if (j.contains("carry")) r.carry = j.at("carry").get<std::map<std::string, double>>();
       if (r.event == TrialEvent::Attempt) r.success = j.at("success").get<bool>();
     }
     r.objects_in_field = int_or(j, "objects_in_field", 0);

@@ -105,6 +105,100 @@ void ExecutionParams::validate() const {
 
 namespace {
 
+// What the lift and carry do to a held object (ExecutionResult::carry): read after each physics
+// step, never written to the simulation.
+class CarryProbe {
+ public:
+  CarryProbe(const World& w, int object_id, int hand_body)
+      : w_(w), m_(w.model()), d_(w.data()), id_(object_id), hand_(hand_body) {}
+
+  // At closing: the centre of mass against the line through the fingers' contact centroids.
+  void at_close(std::map<std::string, double>& out) const {
+    Eigen::Vector3d c[3] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                            Eigen::Vector3d::Zero()};
+    int n[3] = {0, 0, 0};
+    for (int i = 0; i < d_->ncon; ++i) {
+      const int f = finger_on_object(d_->contact[i]);
+      if (!f) continue;
+      c[f] += Eigen::Map<const Eigen::Vector3d>(d_->contact[i].pos);
+      ++n[f];
+    }
+    const int body = w_.objects()[static_cast<size_t>(id_ - 1)].body;
+    const double mass = m_->body_mass[body];
+    out["weight_n"] = mass * std::abs(m_->opt.gravity[2]);
+    if (n[1] && n[2] && (c[2] / n[2] - c[1] / n[1]).norm() > 1e-6) {
+      const Eigen::Vector3d a = c[1] / n[1], b = c[2] / n[2];
+      const Eigen::Vector3d com = Eigen::Map<const Eigen::Vector3d>(d_->xipos + 3 * body);
+      const Eigen::Vector3d u = (b - a).normalized();
+      const double off = ((com - a) - (com - a).dot(u) * u).norm();
+      out["com_offset_m"] = off;
+      out["hold_torque_nm"] = off * out["weight_n"];
+    }
+  }
+
+  // After every step of the lift and the carry.
+  void step(double t) {
+    double force[3] = {0, 0, 0};
+    int count[3] = {0, 0, 0};
+    for (int i = 0; i < d_->ncon; ++i) {
+      const int f = finger_on_object(d_->contact[i]);
+      if (!f) continue;
+      mjtNum cf[6];
+      mj_contactForce(m_, d_, i, cf);
+      force[f] += cf[0];
+      ++count[f];
+    }
+    if (count[1] && count[2] && lost_ < 0) {
+      min_force_[1] = std::min(min_force_[1], force[1]);
+      min_force_[2] = std::min(min_force_[2], force[2]);
+      min_count_[1] = std::min(min_count_[1], count[1]);
+      min_count_[2] = std::min(min_count_[2], count[2]);
+    } else if (lost_ < 0) {
+      lost_ = t;
+    }
+    // The hand's acceleration over 10 ms (the finite difference of its positions).
+    const Eigen::Vector3d x = Eigen::Map<const Eigen::Vector3d>(d_->xpos + 3 * hand_);
+    if (++steps_ % every_ == 0) {
+      if (have_ >= 2) {
+        const double h = every_ * m_->opt.timestep;
+        max_acc_ = std::max(max_acc_, ((x - 2 * x1_ + x2_) / (h * h)).norm());
+      }
+      x2_ = x1_;
+      x1_ = x;
+      ++have_;
+    }
+    t_ = t;
+  }
+
+  void finish(std::map<std::string, double>& out) const {
+    out["force_1_n"] = min_force_[1] < 1e300 ? min_force_[1] : 0.0;
+    out["force_2_n"] = min_force_[2] < 1e300 ? min_force_[2] : 0.0;
+    out["contacts_1"] = min_count_[1] < 1 << 30 ? min_count_[1] : 0;
+    out["contacts_2"] = min_count_[2] < 1 << 30 ? min_count_[2] : 0;
+    out["lost_s"] = lost_;
+    out["carry_s"] = t_;
+    out["max_hand_acc"] = max_acc_;
+  }
+
+ private:
+  int finger_on_object(const mjContact& con) const {
+    if (w_.object_of_geom(con.geom2) == id_) return detail::finger_of_geom(m_, con.geom1);
+    if (w_.object_of_geom(con.geom1) == id_) return detail::finger_of_geom(m_, con.geom2);
+    return 0;
+  }
+
+  const World& w_;
+  const mjModel* m_;
+  const mjData* d_;
+  int id_, hand_;
+  double min_force_[3] = {0, 1e301, 1e301};
+  int min_count_[3] = {0, 1 << 30, 1 << 30};
+  double lost_ = -1, t_ = 0, max_acc_ = 0;
+  int steps_ = 0, have_ = 0;
+  int every_ = 5;  // steps of 2 ms
+  Eigen::Vector3d x1_ = Eigen::Vector3d::Zero(), x2_ = Eigen::Vector3d::Zero();
+};
+
 // One attempt through the physics, phase by phase (DESIGN.md §1 Backend::execute): the transit
 // and the approach (collisions watched), the closing, the lift and the carry, the release and
 // the way home, then the outcome from ground truth.
@@ -151,13 +245,24 @@ class Attempt {
     if (!held_) return;
     const double z0 = w_.object_pose(*held_).translation().z();
     const Eigen::Isometry3d T_hand_obj0 = hand_pose().inverse() * w_.object_pose(*held_);
-    arm_.follow(plan_.lift, lift_seg_, 0.1, none);
+    CarryProbe probe(w_, r_.held, arm_.addresses().link6_body);
+    probe.at_close(r_.carry);
+    const double t0 = arm_.time();
+    const auto watch = [&] { probe.step(arm_.time() - t0); };
+    arm_.follow(plan_.lift, lift_seg_, 0.1, watch);
     const double rise = w_.object_pose(*held_).translation().z() - z0;
     lifted_ = rise > 0.5 * p_.motion.lift && detail::touched_by_both_fingers(w_, r_.held);
-    arm_.follow(plan_.to_box.waypoints, p_.joint_speed, 0.3, none);
+    arm_.follow(plan_.to_box.waypoints, p_.joint_speed, 0.3, watch);
     carried_ = detail::touched_by_both_fingers(w_, r_.held);
+    probe.finish(r_.carry);
     const Eigen::Isometry3d T_hand_obj1 = hand_pose().inverse() * w_.object_pose(*held_);
     r_.slip = (T_hand_obj1.translation() - T_hand_obj0.translation()).norm();
+    const DropBox& box = w_.config().box;
+    const Eigen::Vector3d h = hand_pose().translation() - box.center;
+    r_.carry["release_dx_m"] = h.x();
+    r_.carry["release_dy_m"] = h.y();
+    r_.carry["release_in_opening"] =
+        std::abs(h.x()) < 0.5 * box.inner.x() && std::abs(h.y()) < 0.5 * box.inner.y();
   }
 
   // Open (over the box, or where the grasp failed), then home: kinematically once the released
@@ -183,6 +288,12 @@ class Attempt {
   }
 
   void judge() {
+    if (held_) {
+      const Eigen::Vector3d e = w_.object_pose(*held_).translation() - w_.config().box.center;
+      r_.carry["end_dx_m"] = e.x();
+      r_.carry["end_dy_m"] = e.y();
+      r_.carry["end_z_m"] = e.z();
+    }
     if (held_ && object_in_box(w_, *held_)) {
       r_.outcome = bench::Outcome::Success;
     } else if (collided_) {

@@ -88,6 +88,7 @@ bench::AttemptResult SimBackend::execute(const SelectedGrasp& grasp) {
   r.label_physics = label_phys;
   r.label_geometric = label_geo;
   r.label_physics_outcome = label_outcome;
+  if (diagnose_) r.carry = last_.carry;
   return r;
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "vgrasp/sim/grasp_execution.h"
@@ -60,6 +61,22 @@ TEST(GraspExecution, AGraspAcrossABoxsOppositeFacesEndsWithTheBoxInTheBin) {
   // Back at the park pose (the rig's candle), within the servos' tracking error.
   const JointVector q = arm_joints(w);
   for (int j = 0; j < 6; ++j) EXPECT_NEAR(q[j], w.config().park_qpos[j], 0.02) << j;
+  // What the carry measured, against what the set-up says: box_medium's 30 g (models/objects/
+  // pool.yaml) under 9.81 m/s^2; a hold by both fingers stronger than the weight; the closing
+  // line inside the box (at most its half diagonal across the 60 x 40 mm face from its centre);
+  // the hand over the box's opening at release and the box at rest inside it.
+  const auto& c = r.carry;
+  ASSERT_TRUE(c.count("weight_n") && c.count("force_1_n") && c.count("com_offset_m"));
+  EXPECT_NEAR(c.at("weight_n"), 0.030 * 9.81, 1e-9);
+  EXPECT_GT(std::min(c.at("force_1_n"), c.at("force_2_n")), c.at("weight_n"));
+  EXPECT_GE(std::min(c.at("contacts_1"), c.at("contacts_2")), 1.0);
+  EXPECT_LT(c.at("com_offset_m"), std::hypot(0.030, 0.020));
+  EXPECT_NEAR(c.at("hold_torque_nm"), c.at("com_offset_m") * c.at("weight_n"), 1e-12);
+  EXPECT_EQ(c.at("release_in_opening"), 1.0);
+  const auto& box = w.config().box;
+  EXPECT_LT(std::abs(c.at("end_dx_m")), 0.5 * box.inner.x());
+  EXPECT_LT(std::abs(c.at("end_dy_m")), 0.5 * box.inner.y());
+  EXPECT_GT(c.at("carry_s"), 0.0);
 }
 
 TEST(GraspExecution, AGraspOnEmptyAirClosesOnNothing) {
@@ -71,6 +88,7 @@ TEST(GraspExecution, AGraspOnEmptyAirClosesOnNothing) {
       << outcome_name(r.outcome) << " " << r.detail;
   EXPECT_EQ(r.held, 0);
   EXPECT_FALSE(object_in_box(w, w.objects()[0]));
+  EXPECT_TRUE(r.carry.empty()) << "a carry measured with nothing held";
 }
 
 TEST(GraspExecution, AnUnreachableGraspIsAPlanningFailureAndTheArmDoesNotMove) {

@@ -3,6 +3,7 @@
 // bench cannot tell them apart except by name().
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,10 @@ struct AttemptResult {
   // label (sim/physics_label.h, sim/ground_truth.h); -1 when not known. Never seen by a detector.
   int label_physics = -1, label_geometric = -1;
   std::string label_physics_outcome;  // the free hand's outcome ("lifted", "dropped", ...)
+  // With diagnosis on, what the carry did to a held object (sim/grasp_execution.h
+  // ExecutionResult::carry: contact forces per finger, centre-of-mass offset, accelerations,
+  // where the hand released it and where it came to rest); empty otherwise.
+  std::map<std::string, double> carry;
 };
 
 class Backend {

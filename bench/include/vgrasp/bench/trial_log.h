@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -64,7 +65,8 @@ struct TrialRecord {
   double robot_seconds = 0;
   int label_physics = -1, label_geometric = -1;  // --diagnose; -1: not labelled
   std::string label_physics_outcome;
-  bool success = false;  // Attempt
+  std::map<std::string, double> carry;  // --diagnose: what the carry did (bench/backend.h)
+  bool success = false;                 // Attempt
   int objects_in_field = 0;
   bool trial_over = true;
   std::string phase;  // Fault: "observe", "detect" (an external detector) or "execute"

@@ -6,6 +6,7 @@
 // simulation ground truth.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,18 @@ struct ExecutionResult {
   bool used_planner = false;  // some transit needed OMPL
   double sim_time = 0.0;      // s simulated
   double slip = 0.0;          // m the held object moved relative to the hand from close to release
+  // What the carry did to a held object, for the loss analysis (measured, never acted on; the
+  // physics is the same with or without it): key -> value in SI units. Filled when something was
+  // held. Keys: weight_n; force_1_n / force_2_n (the least total normal force of each finger on
+  // the object over the lift and carry while both touch); contacts_1 / contacts_2 (the fewest
+  // contacts of each finger meanwhile); com_offset_m (the object's centre of mass from the line
+  // through the two fingers' contact centroids at closing) and hold_torque_nm (its weight times
+  // that offset); lost_s (s into lift + carry when both fingers stopped touching; -1: never);
+  // carry_s; max_hand_acc (m/s^2, the hand's largest acceleration, 10 ms finite differences);
+  // release_dx_m / release_dy_m (the hand at release from the box centre) and
+  // release_in_opening (1 when that is inside the box's inner opening); end_dx_m / end_dy_m /
+  // end_z_m (where the object came to rest, from the box centre).
+  std::map<std::string, double> carry;
 };
 
 // Executes the grasp whose hand frame is T_world_hand (gripper.h) with arm configuration q_grasp
