@@ -418,7 +418,8 @@ const Command& experiment_command() {
         "0, as the log counts); ~1.5 MB each; not part of the log or the manifest"},
        {"--diagnose", nullptr,
         "label every executed grasp with the free hand and GPD's geometric test on the\n"
-        "ground truth (logged as label_physics / label_geometric; ~0.5 s each)"},
+        "ground truth (logged as label_physics / label_geometric; ~0.5 s each), and log what\n"
+        "the carry did to a held object as `carry` (tools/carry_losses.py tabulates it)"},
        {"--skip-background", nullptr,
         "step IV does not sample on the background (the empty field seen by the cameras).\n"
         "Not the paper's method; logged in the round records (bench/TABLE2.md)"},
