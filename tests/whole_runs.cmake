@@ -1,6 +1,12 @@
 # The suites the release build runs besides those of CMakeLists.txt: each plays whole simulated
 # rounds or experiments (or drives Chromium, Slurm, ROS), so under the sanitizers they would run
 # the code the sanitized suites cover again, for most of CI's time (docs/ci.md).
+# The rounds and experiments of these suites run the command line itself: it is built first
+# and its path given to the test as VGRASP_BINARY.
+function(vgrasp_uses_cli name)
+  target_compile_definitions(${name} PRIVATE VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
+  add_dependencies(${name} vgrasp)
+endfunction()
 # Suites that read the HDF5 files back with the real library.
 foreach(t test_training_data test_classifier_end_to_end)
   vgrasp_test(${t} sim/${t}.cc)
@@ -12,36 +18,32 @@ vgrasp_test(test_experiment sim/test_experiment.cc)
 target_link_libraries(test_experiment PRIVATE nlohmann_json::nlohmann_json)
 # Published object sets; runs the command line for a round and `objects check`.
 vgrasp_test(test_user_objects sim/test_user_objects.cc)
-target_compile_definitions(test_user_objects PRIVATE VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
-add_dependencies(test_user_objects vgrasp)
+vgrasp_uses_cli(test_user_objects)
 # Progress lines on a pseudo-terminal and in logs (runs the command line through `script`).
 add_executable(test_progress sim/test_progress.cc)
 target_link_libraries(test_progress PRIVATE GTest::gtest_main vgrasp_bench)
-target_compile_definitions(test_progress PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}"
-                                                 VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
-add_dependencies(test_progress vgrasp)
+target_compile_definitions(test_progress PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
+vgrasp_uses_cli(test_progress)
 gtest_discover_tests(test_progress DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
 # The detection pages: the trace, and the pages in Debian's headless Chromium.
 vgrasp_test(test_detection_page sim/test_detection_page.cc)
 target_link_libraries(test_detection_page PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(test_detection_page PRIVATE VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
-add_dependencies(test_detection_page vgrasp)
+vgrasp_uses_cli(test_detection_page)
 # Slurm job arrays on a real single-node Slurm started by the suite (tools/slurm_cluster.sh).
 add_executable(test_slurm sim/test_slurm.cc)
 target_link_libraries(test_slurm PRIVATE GTest::gtest_main vgrasp_core)
-target_compile_definitions(test_slurm PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}"
-                                              VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
-add_dependencies(test_slurm vgrasp)
+target_compile_definitions(test_slurm PRIVATE VGRASP_SOURCE_DIR="${VGRASP_SOURCE_DIR}")
+vgrasp_uses_cli(test_slurm)
 # One ctest test for the whole suite: one cluster and one local reference run for its four tests.
 add_test(NAME Slurm.JobArrays COMMAND test_slurm)
 set_tests_properties(Slurm.JobArrays PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT})
 # The kill -9 test runs the command line itself, alone (its timing is the point).
 add_executable(test_kill9 sim/test_kill9.cc)
 target_link_libraries(test_kill9 PRIVATE GTest::gtest_main vgrasp_core)
-target_compile_definitions(test_kill9 PRIVATE VGRASP_BINARY="$<TARGET_FILE:vgrasp>")
-add_dependencies(test_kill9 vgrasp)
+vgrasp_uses_cli(test_kill9)
 gtest_discover_tests(test_kill9 DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${VGRASP_TEST_TIMEOUT} RUN_SERIAL TRUE)
 vgrasp_test(test_hold sim/test_hold.cc)
+
 
 if(VGRASP_HAVE_ROS)
   # Stand-ins for the robot side, speaking its real interfaces (realsense-ros topics, kinova-ros
