@@ -117,6 +117,9 @@ class Selection {
     std::vector<GraspIk> ranked_iks;
     for (size_t i : order) {
       ranked.push_back(ok[i]);
+      // The scorer labels the hand the arm will execute: the IK may have turned it 180 degrees
+      // about its approach (solve_grasp_ik), and the KG-2 is not exactly symmetric under that.
+      ranked.back().T_world_hand = iks[i].T_world_hand;
       ranked_iks.push_back(iks[i]);
     }
     st_.seconds_selection = seconds_since(t);

@@ -131,3 +131,68 @@ TEST(KeyPoints, PalmKeyPointSitsOnTheKg2PalmEightPointEightCentimetresBehindTheT
   // Finger key points stay at mid-length of the fingers (paper §3.1).
   EXPECT_TRUE(k.finger1.isApprox(c.T_world_hand * Eigen::Vector3d(0.03, -0.0485, 0), 1e-12));
 }
+
+namespace {
+
+// Records the hand poses step VI was given; a costly scorer (like the physics oracle) that calls
+// the first one good.
+class CostlyRecordingScorer final : public GraspScorer {
+ public:
+  std::string name() const override { return "costly-recording"; }
+  int max_positives() const override { return 1; }
+  std::vector<float> score(const std::vector<GraspCandidate>& c, const PerceptionResult&,
+                           ScorerStats* st) const override {
+    given.clear();
+    for (const auto& x : c) given.push_back(x.T_world_hand);
+    if (st) st->scored = static_cast<int>(c.size());
+    std::vector<float> out(c.size(), -1.f);
+    if (!out.empty()) out[0] = 1.f;
+    return out;
+  }
+  mutable std::vector<Eigen::Isometry3d> given;
+};
+
+// An arm that reaches every pose; its first joint is the world z of the hand's closing axis, so
+// the IK (solve_grasp_ik) prefers whichever of a hand and its 180-degree turn about the approach
+// points that axis up (the current configuration has q0 = 1).
+class TurningArm final : public Kinematics {
+ public:
+  Eigen::Isometry3d forward(const JointVector&) const override {
+    return Eigen::Isometry3d::Identity();
+  }
+  Jacobian jacobian(const JointVector&) const override { return Jacobian::Identity(); }
+  std::optional<JointVector> inverse(const Eigen::Isometry3d& T,
+                                     const JointVector&) const override {
+    JointVector q = JointVector::Zero();
+    q[0] = T.linear()(2, 1);
+    return q;
+  }
+  JointVector lower() const override { return JointVector::Constant(-10); }
+  JointVector upper() const override { return JointVector::Constant(10); }
+};
+
+}  // namespace
+
+// The physics oracle labels in step VII's order after the reach test; the arm executes the IK's
+// hand, which may be the candidate turned 180 degrees about its approach. The KG-2 is not exactly
+// symmetric under that turn, so the scorer must be given the hand the arm will execute.
+TEST(CostlyScorer, IsGivenTheHandTheArmWillExecute) {
+  const std::vector<Frame> frames = five_boxes();
+  const CostlyRecordingScorer scorer;
+  const TurningArm arm;
+  JointVector current = JointVector::Zero();
+  current[0] = 1.0;
+  const Detector det(DetectorKind::VCloud, DetectorParams{}, scorer);
+  Rng rng(3);
+  const Detection d = det.detect(frames, arm, current, rng);
+  ASSERT_TRUE(d.best.has_value());
+  ASSERT_FALSE(scorer.given.empty());
+  int turned = 0;
+  for (const auto& T : scorer.given) {
+    EXPECT_GE(T.linear()(2, 1), -1e-9) << "a hand the IK would have turned";
+    turned += T.linear()(2, 1) > 1e-6;
+  }
+  EXPECT_GT(turned, 0);
+  // The chosen grasp is the one scored good, as the scorer saw it.
+  EXPECT_TRUE(d.best->candidate.T_world_hand.isApprox(scorer.given[0], 1e-12));
+}

@@ -169,7 +169,7 @@ TEST(RobotModel, ThePreshapeIsTheModelledHandAndFullyOpenIsNot) {
   const vgrasp::GripperGeometry g;
   const int f1 = r.m->jnt_qposadr[mj_name2id(r.m.get(), mjOBJ_JOINT, "finger_1")];
   const int f2 = r.m->jnt_qposadr[mj_name2id(r.m.get(), mjOBJ_JOINT, "finger_2")];
-  double z_max = 0;
+  double z_max = 0, z_hi = -1e9, z_lo = 1e9;
   auto pads_at = [&](double angle, double& inner, double& outer, double& x_max, double& x_min) {
     r.d->qpos[f1] = r.d->qpos[f2] = angle;
     mj_kinematics(r.m.get(), r.d.get());
@@ -181,6 +181,8 @@ TEST(RobotModel, ThePreshapeIsTheModelledHandAndFullyOpenIsNot) {
         x_max = std::max(x_max, p.x());
         x_min = std::min(x_min, p.x());
         z_max = std::max(z_max, std::fabs(p.z()));
+        z_hi = std::max(z_hi, p.z());
+        z_lo = std::min(z_lo, p.z());
       }
   };
   double inner, outer, x_max, x_min;
@@ -189,6 +191,9 @@ TEST(RobotModel, ThePreshapeIsTheModelledHandAndFullyOpenIsNot) {
   EXPECT_LE(inner, g.max_aperture / 2 + 0.003);
   EXPECT_LE(outer, g.max_aperture / 2 + g.finger_width + 0.01);
   EXPECT_LE(z_max, g.height / 2 + 0.004);
+  // The hand frame's z = 0 is the pads' mid-plane (hand_frame.h), so the hand turned 180 degrees
+  // about its approach puts the pads where the unturned one does.
+  EXPECT_NEAR(z_hi + z_lo, 0.0, 0.0005);
   EXPECT_GT(x_max, 0.9 * g.depth);
   EXPECT_LT(x_max, g.depth + 0.005);
   pads_at(0.0, inner, outer, x_max, x_min);
