@@ -2,6 +2,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "finger_contacts.h"
@@ -232,6 +233,84 @@ class FreeHandTrial {
   // Carried: over the box, still between both fingers (opening there drops it in).
   bool holding() const { return touching(held_); }
 
+  // reachable_only: objects out of the hand's reach, and not resting on one in it, moved far
+  // below the scene. Call after preshape() (the fingers' pose sets the hand's sphere). Returns
+  // the objects kept.
+  int keep_reachable_objects() {
+    // Positions only (mj_fwdPosition): no velocity or acceleration stage runs, so nothing of
+    // this reaches the trial, which starts from its own forward pass at the pre-grasp pose; with
+    // every object kept it is the full label's trial bit for bit.
+    set_free_hand_pose(w_, T_grasp_);
+    mj_fwdPosition(m_, d_);
+    const mjData* d = d_;
+    const Eigen::Vector3d approach = T_grasp_.translation() - T_pre_.translation(),
+                          lift(0, 0, p_.motion.lift);
+    // Each hand geom's bounding sphere at the grasp pose, swept back to the pre-grasp pose and
+    // up by the lift (two straight moves without turning).
+    struct Sphere {
+      Eigen::Vector3d c;
+      double r;
+    };
+    std::vector<Sphere> hand;
+    for (int gi = 0; gi < m_->ngeom; ++gi)
+      for (int b = m_->geom_bodyid[gi]; b > 0; b = m_->body_parentid[b])
+        if (b == hand_) {
+          hand.push_back({Eigen::Vector3d(d->geom_xpos + 3 * gi), m_->geom_rbound[gi]});
+          break;
+        }
+    auto dist_to_path = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& c) {
+      const Eigen::Vector3d pts[3] = {c - approach, c, c + lift};
+      double best = 1e9;
+      for (int k = 0; k < 2; ++k) {
+        const Eigen::Vector3d ab = pts[k + 1] - pts[k];
+        const double t =
+            std::clamp((x - pts[k]).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+        best = std::min(best, (x - (pts[k] + t * ab)).norm());
+      }
+      return best;
+    };
+    const auto& objects = w_.objects();
+    std::vector<char> keep(objects.size(), 0);
+    for (int gi = 0; gi < m_->ngeom; ++gi) {
+      const int id = w_.object_of_geom(gi);
+      if (id <= 0 || keep[static_cast<size_t>(id - 1)]) continue;
+      const Eigen::Vector3d x(d->geom_xpos + 3 * gi);
+      for (const Sphere& h : hand)
+        if (dist_to_path(x, h.c) < h.r + m_->geom_rbound[gi] + p_.reach_margin) {
+          keep[static_cast<size_t>(id - 1)] = 1;
+          break;
+        }
+    }
+    // And every object in contact with a kept one (it may rest on it, or lean on it), to a
+    // fixpoint: taking out one link of a chain would let the rest move. The hand's own contacts
+    // do not count.
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (int i = 0; i < d->ncon; ++i) {
+        const int a = w_.object_of_geom(d->contact[i].geom1),
+                  b = w_.object_of_geom(d->contact[i].geom2);
+        if (a <= 0 || b <= 0) continue;
+        char &ka = keep[static_cast<size_t>(a - 1)], &kb = keep[static_cast<size_t>(b - 1)];
+        if (ka != kb) {
+          ka = kb = 1;
+          grew = true;
+        }
+      }
+    }
+    int kept = 0;
+    for (size_t i = 0; i < objects.size(); ++i) {
+      if (keep[i]) {
+        ++kept;
+        continue;
+      }
+      // Far below the scene, 1 m apart: in free fall they touch nothing.
+      Eigen::Isometry3d T = w_.object_pose(objects[i]);
+      T.translation() = Eigen::Vector3d(10.0 + static_cast<double>(i), 10.0, -50.0);
+      w_.set_object_pose(objects[i], T);
+    }
+    return kept;
+  }
+
  private:
   void set_target(const Eigen::Isometry3d& T) {
     const Eigen::Quaterniond q(T.linear());
@@ -276,6 +355,8 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
     return out;
   }
   trial.preshape();
+  out.objects_simulated = p.reachable_only ? trial.keep_reachable_objects()
+                                           : static_cast<int>(world.objects().size());
   if (!trial.sweep_approach() || !trial.approach() || !trial.close()) return out;
   const bool lifted = trial.lift();
   if (lifted && p.carry) trial.carry();

@@ -177,3 +177,50 @@ TEST(PhysicsLabel, ACarriedObjectThatSlipsOutIsNegative) {
       T_base * T_link6_hand(s.g) * Eigen::Vector3d(0.5 * s.g.depth, 0, 0);
   EXPECT_GT((s.world->object_pose(s.world->objects()[0]).translation() - centre).norm(), 0.05);
 }
+
+// The fast label (reachable_only) takes an object out of the physics only when no part of the
+// open hand can come near it on the way in and up, and nothing it keeps rests on it. With every
+// object in reach it is the full label's trial exactly; with a bystander 30 cm away it simulates
+// the target alone and still lifts it; a bystander leaning against the target stays in.
+TEST(PhysicsLabel, TheFastLabelTakesOutOnlyWhatTheHandCannotReach) {
+  OneBox s("box_medium");
+  WorldOptions opt;
+  opt.object_names = {"box_medium", "cube_3cm"};
+  opt.free_hand = true;
+  const GraspCandidate c = s.top_down(0.02, 0.015);
+  const Eigen::Isometry3d T_box = s.world->object_pose(s.world->objects()[0]);
+  const double table_z = T_box.translation().z() - 0.02;  // the box is 4 cm tall on the table
+  PhysicsLabelParams fast;
+  fast.reachable_only = true;
+  // Each label in a world of its own, built alike (MuJoCo's solver warm start is not part of a
+  // snapshot), with the cube resting on the table at `at`.
+  auto label = [&](const Eigen::Vector3d& at, const PhysicsLabelParams& p) {
+    World w(s.cfg, s.pool, 11, opt);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() = Eigen::Vector3d(at.x(), at.y(), table_z + 0.015);
+    w.set_object_pose(w.objects()[1], T);
+    return physics_label(w, c, s.g, p);
+  };
+
+  // 30 cm away along the table, farther than the hand (about 15 cm long) reaches.
+  const Eigen::Vector3d far = T_box.translation() + Eigen::Vector3d(0.30, 0.0, 0.0);
+  const PhysicsLabel full_far = label(far, {}), fast_far = label(far, fast);
+  EXPECT_EQ(full_far.objects_simulated, 2);
+  EXPECT_EQ(fast_far.objects_simulated, 1);
+  EXPECT_TRUE(full_far.success) << full_far.outcome;
+  EXPECT_TRUE(fast_far.success) << fast_far.outcome;
+  EXPECT_NEAR(fast_far.object_rise, full_far.object_rise, 0.002);
+
+  // Against the box's end face, 1 mm off it: near the fingers, kept, and the trial is then the
+  // full one bit for bit.
+  const Eigen::Vector3d along = T_box.linear().col(0);  // the box's 6 cm axis
+  ASSERT_LT(std::fabs(along.z()), 0.1);                 // lying on a 6 x 4 face
+  const Eigen::Vector3d near =
+      T_box.translation() +
+      (0.03 + 0.015 + 0.001) * Eigen::Vector3d(along.x(), along.y(), 0).normalized();
+  const PhysicsLabel full_near = label(near, {}), fast_near = label(near, fast);
+  EXPECT_EQ(fast_near.objects_simulated, 2);
+  EXPECT_EQ(fast_near.success, full_near.success);
+  EXPECT_EQ(fast_near.outcome, full_near.outcome);
+  EXPECT_EQ(fast_near.object_rise, full_near.object_rise);
+}

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "../test_support.h"
@@ -114,4 +116,53 @@ TEST(TrainingData, ATinyRunWritesImagesAndBothLabelsToHdf5) {
   TrainingDataParams bad = p;
   bad.first_seed = 1000;
   EXPECT_THROW(generate_training_data(bad, path), Error);
+}
+
+// The fast label (only what the hand can reach simulated; physics_label.h) decides as the full
+// one on a fixed set: 120 candidates of three cluttered rounds (steps, pillars, table top; 10
+// objects each). The bar is set by the label's own reproducibility, measured on 600 labels: the
+// full label moved by 1 um along the approach decides differently in 2.1 % of cases (contact
+// outcomes of marginal grasps are chaotic; bench/runs/label_time.md). The fast label may not
+// disagree more than that, plus two cases of 120.
+TEST(TrainingData, TheFastLabelDecidesAsTheFullOneOnAFixedSet) {
+  TrainingDataParams p;
+  for (const char* s : {"steps", "pillars", "tabletop"})
+    p.scene_files.push_back(std::string(VGRASP_SOURCE_DIR) + "/scenes/" + s + ".yaml");
+  p.first_seed = 400000;
+  p.rounds = 3;
+  p.candidates_per_round = 40;
+  p.progress = false;
+  p.jobs = 2;
+  p.clearance.approach_sweep = p.physics_params.motion.pregrasp;  // as --clearance
+  p.clearance.reject_background_closing = true;
+  ASSERT_TRUE(p.physics_params.reachable_only);  // the training data's default
+  const auto dir = vgrasp::test::temp_dir();
+  const std::string fast_path = (dir / "vgrasp_label_fast.h5").string(),
+                    full_path = (dir / "vgrasp_label_full.h5").string();
+  generate_training_data(p, fast_path);
+  p.physics_params.reachable_only = false;
+  generate_training_data(p, full_path);
+  auto labels = [](const std::string& path) {
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    EXPECT_GE(f, 0) << path;
+    auto v = read<int8_t>(f, "label_physics", H5T_NATIVE_INT8, 120);
+    H5Fclose(f);
+    return v;
+  };
+  const auto fast = labels(fast_path), full = labels(full_path);
+  ASSERT_EQ(fast.size(), 120u);
+  ASSERT_EQ(full.size(), 120u);
+  int differ = 0, positive = 0;
+  for (size_t i = 0; i < 120; ++i) {
+    differ += fast[i] != full[i];
+    positive += full[i] == 1;
+  }
+  std::printf("fast vs full label: %d of 120 differ, %d positive\n", differ, positive);
+  // A set with both outcomes in number, or agreement would say little.
+  EXPECT_GT(positive, 20);
+  EXPECT_LT(positive, 100);
+  EXPECT_LE(differ, static_cast<int>(std::ceil(0.021 * 120)) + 2)
+      << differ << " of 120 labels differ";
+  std::filesystem::remove(fast_path);
+  std::filesystem::remove(full_path);
 }

@@ -29,7 +29,8 @@ std::map<std::string, std::string> manifest_of(const sim::TrainingDataParams& p,
   for (const char* k : {"--seed", "--rounds", "--per-round", "--candidates", "--carry-time"})
     m[k] = o.text(k).value_or("default");
   for (const char* k :
-       {"--geometric-only", "--skip-background", "--dilate", "--clearance", "--label-v4"})
+       {"--geometric-only", "--skip-background", "--dilate", "--clearance", "--label-v4",
+        "--full-label"})
     m[k] = o.flag(k) ? "true" : "false";
   m["--config"] = o.text("--config") ? file_hash(*o.text("--config")) : "none";
   std::string scenes;
@@ -85,6 +86,7 @@ int run(const Options& o) {
       o.number("--carry-time", 0.0, 10.0).value_or(sim::PhysicsLabelParams{}.carry_time);
   p.physics_params.carry = carry > 0;
   p.physics_params.carry_time = carry;
+  p.physics_params.reachable_only = !o.flag("--full-label");
   if (o.flag("--label-v4")) {
     p.physics_params.open_ctrl = 0.0;
     p.physics_params.sweep_poses = 0;
@@ -151,6 +153,9 @@ const Command& training_data_command() {
         "step IV's approach and closing-region tests, as the experiment's --clearance"},
        {"--label-v4", nullptr,
         "the issue-4 physics label: no approach sweep, no carry, any held object"},
+       {"--full-label", nullptr,
+        "every object of the round in the physics label (default: only those the hand can reach, "
+        "and what they rest on)"},
        {"--carry-time", "S",
         "s of the physics label's carry to the box; 0: lift only (default 3, the arm's)"},
        {"--jobs", "J", "worker processes over rounds; the same file for any J (default 1)"},

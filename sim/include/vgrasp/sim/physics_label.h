@@ -61,6 +61,14 @@ struct PhysicsLabelParams {
   // true: success only for the target (the earlier label). false: for whatever object both
   // fingers hold at the end, the first by id, as the arm's outcome counts it.
   bool aimed_only = false;
+  // The fast label: only the objects the hand can reach take part — those whose bounding
+  // sphere comes within reach_margin of the sphere around the open hand anywhere on its way
+  // from the pre-grasp pose in, and up by the lift, and those resting on or against them; the
+  // others are taken out of the physics (moved far below the scene, apart), so the constraint
+  // solver works only on what the grasp touches. It decides as the full label does within the
+  // label's own reproducibility (tests/sim/test_physics_label.cc; bench/runs/label_time.md).
+  bool reachable_only = false;
+  double reach_margin = 0.02;  // m
 };
 
 struct PhysicsLabel {
@@ -72,6 +80,7 @@ struct PhysicsLabel {
                         // target", "collided on approach", "touched before closing", "closed on
                         // nothing", "closed on another object", "dropped", "dropped while carried"
   std::string detail;  // e.g. the geom pressed into on the approach
+  int objects_simulated = 0;  // objects that took part (all, unless reachable_only)
 };
 
 // Runs one labelling trial in `world` (which must be built with free_hand) and leaves it moved;

@@ -24,7 +24,12 @@ struct TrainingDataParams {
   int candidates = 2000;          // N of step IV, hand poses (paper §4.1; core/candidates.h)
   bool physics = true;            // false: geometric labels only (fast)
   GraspImageParams image;
-  PhysicsLabelParams physics_params;
+  // The fast label (only the objects the hand can reach simulated): physics_label.h.
+  PhysicsLabelParams physics_params = [] {
+    PhysicsLabelParams l;
+    l.reachable_only = true;
+    return l;
+  }();
   // The geometric label with the approach swept (8 poses back to the pre-grasp pose).
   GeometricLabelParams geometric_params = [] {
     GeometricLabelParams g;
