@@ -355,8 +355,8 @@ PhysicsLabel physics_label(World& world, const GraspCandidate& c, const GripperG
     return out;
   }
   trial.preshape();
-  out.objects_simulated = p.reachable_only ? trial.keep_reachable_objects()
-                                           : static_cast<int>(world.objects().size());
+  out.objects_simulated =
+      p.reachable_only ? trial.keep_reachable_objects() : static_cast<int>(world.objects().size());
   if (!trial.sweep_approach() || !trial.approach() || !trial.close()) return out;
   const bool lifted = trial.lift();
   if (lifted && p.carry) trial.carry();

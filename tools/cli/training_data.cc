@@ -28,9 +28,8 @@ std::map<std::string, std::string> manifest_of(const sim::TrainingDataParams& p,
   std::map<std::string, std::string> m;
   for (const char* k : {"--seed", "--rounds", "--per-round", "--candidates", "--carry-time"})
     m[k] = o.text(k).value_or("default");
-  for (const char* k :
-       {"--geometric-only", "--skip-background", "--dilate", "--clearance", "--label-v4",
-        "--full-label"})
+  for (const char* k : {"--geometric-only", "--skip-background", "--dilate", "--clearance",
+                        "--label-v4", "--full-label"})
     m[k] = o.flag(k) ? "true" : "false";
   m["--config"] = o.text("--config") ? file_hash(*o.text("--config")) : "none";
   std::string scenes;

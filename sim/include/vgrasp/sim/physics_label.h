@@ -79,7 +79,7 @@ struct PhysicsLabel {
   std::string outcome;       // "lifted" (success: lifted, and carried when the label carries), "no
                         // target", "collided on approach", "touched before closing", "closed on
                         // nothing", "closed on another object", "dropped", "dropped while carried"
-  std::string detail;  // e.g. the geom pressed into on the approach
+  std::string detail;         // e.g. the geom pressed into on the approach
   int objects_simulated = 0;  // objects that took part (all, unless reachable_only)
 };
 
