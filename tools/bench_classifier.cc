@@ -51,8 +51,23 @@ int main(int argc, char** argv) {
     t_img.push_back(ms_since(a));
   }
   const double img_ms = median(t_img) / static_cast<double>(res.candidates.size());
-  std::printf("grasp images (15 x 60 x 60), 1 thread: %.3f ms each, %.0f images/s\n\n", img_ms,
+  std::printf("grasp images (15 x 60 x 60), 1 thread: %.3f ms each, %.0f images/s\n", img_ms,
               1000.0 / img_ms);
+  {
+    // The 17-channel variant: the 15 and the approach corridor's fill and unknown share.
+    GraspImageParams p17;
+    p17.channels = 17;
+    const GraspImageMaker maker17(res.mapped_cloud, res.normals, *res.map, pp.gripper, p17);
+    std::vector<double> t17;
+    for (int r = 0; r < reps; ++r) {
+      const auto a = clk::now();
+      for (const auto& c : res.candidates) maker17.make(c);
+      t17.push_back(ms_since(a));
+    }
+    const double ms17 = median(t17) / static_cast<double>(res.candidates.size());
+    std::printf("grasp images (17 x 60 x 60), 1 thread: %.3f ms each, %.0f images/s\n\n", ms17,
+                1000.0 / ms17);
+  }
 
   std::printf("%-8s %8s %8s %14s %14s\n", "threads", "batch", "chunk", "ms per batch", "images/s");
   for (int threads : {1, 2}) {

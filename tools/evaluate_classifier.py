@@ -43,6 +43,16 @@ def load_onnx(path, channels, pixels):
     return net
 
 
+def model_channels(path):
+    """The input channels of an ONNX LeNet: its first convolution's weight [20, C, 5, 5]."""
+    model = onnx.load(path)
+    convs = [numpy_helper.to_array(t) for t in model.graph.initializer
+             if len(t.dims) == 4 and t.dims[0] == 20]
+    if len(convs) != 1:
+        sys.exit(f"evaluate_classifier: {path}: not the LeNet of tools/train_classifier.py")
+    return int(convs[0].shape[1])
+
+
 def pool_names(pool_file):
     try:
         import yaml
@@ -111,7 +121,12 @@ def main():
     names = pool_names(a.pool)
     for model in a.model:
         x = d["images"]
-        net = load_onnx(model, x.shape[1], x.shape[2])
+        # A model of fewer channels reads their first ones (a 15-channel model on 17-channel data).
+        ch = model_channels(model)
+        if ch > x.shape[1]:
+            sys.exit(f"evaluate_classifier: {model} takes {ch} channels, the data has {x.shape[1]}")
+        x = x[:, :ch]
+        net = load_onnx(model, ch, x.shape[2])
         logits = predict(net, x[keep])
         yk = y[keep]
         print(f"Model {model} on {a.label} labels\n")

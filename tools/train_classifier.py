@@ -85,7 +85,7 @@ def dilate_fill(x):
 
 
 def mirror_closing(x):
-    """Mirrors uint8 grasp images [n, 15, p, p] across the hand's closing direction (y -> -y).
+    """Mirrors uint8 grasp images [n, 15 or 17, p, p] across the hand's closing direction (y -> -y).
 
     Layout (core/grasp_image.h): channel = 5 * projection + {|nx|, |ny|, |nz|, depth, shadow}.
     P1 and P2 have y along their columns: flip the columns. P3 looks along y: its depth-like
@@ -96,6 +96,8 @@ def mirror_closing(x):
     if x.shape[1] == 3:  # P1's normals: columns flipped, |n| unchanged
         return torch.flip(x, dims=[3])
     x[:, 0:10] = torch.flip(x[:, 0:10], dims=[3])
+    if x.shape[1] == 17:  # the corridor's fill and unknown share: P1's plane, y along columns
+        x[:, 15:17] = torch.flip(x[:, 15:17], dims=[3])
     for ch in (13, 14):
         v = x[:, ch].to(torch.int16)
         occupied = v > 0
@@ -137,8 +139,10 @@ def main():
     ap.add_argument("--exclude-background", action="store_true",
                     help="drop examples whose sample lies on the background from training")
     ap.add_argument("--dilate", action="store_true", help="dilate the images (dilate_fill) before training")
-    ap.add_argument("--channels", type=int, choices=[3, 15], default=15,
-                    help="3: train on P1's normals only (channels 0-2 of the 15-channel images)")
+    ap.add_argument("--channels", type=int, choices=[3, 15, 17], default=15,
+                    help="3: P1's normals only (channels 0-2); 15: the paper's 15 channels (the first "
+                         "15 of 17-channel images: the same examples); 17: with the approach corridor "
+                         "(core/grasp_image.h; needs data from `vgrasp training-data --channels 17`)")
     ap.add_argument("--threads", type=int, default=2, help="torch threads (2 trainings side by side: 1 each)")
     ap.add_argument("--max-examples", type=int, default=0, help="use at most this many training examples")
     a = ap.parse_args()
@@ -179,8 +183,10 @@ def main():
     rest = np.array([v for v in scenes if v not in held])
     if a.dilate:
         x = dilate_fill(x)
-    if a.channels == 3:
-        x = np.ascontiguousarray(x[:, 0:3])
+    if a.channels > x.shape[1]:
+        sys.exit(f"train_classifier: --channels {a.channels}: the data has {x.shape[1]} channels")
+    if a.channels < x.shape[1]:
+        x = np.ascontiguousarray(x[:, 0:a.channels])
     nval = int(round(a.val * len(rest))) if a.val > 0 and len(rest) > 1 else 0
     val_scenes = set(rng.choice(rest, size=nval, replace=False).tolist()) if nval else set()
     test = np.array([v in held for v in s])

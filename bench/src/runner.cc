@@ -279,8 +279,9 @@ class ClassifierDetectors final : public DetectorSource {
  public:
   explicit ClassifierDetectors(const DetectorSetup& s)
       : setup_(s),
-        clf_(s.model_path, GraspImageParams{}.channels, s.params.perception.visibility.image_pixels,
-             s.params.perception.candidates.threads),
+        clf_(s.model_path,
+             classifier_channels(s.model_path, s.params.perception.visibility.image_pixels),
+             s.params.perception.visibility.image_pixels, s.params.perception.candidates.threads),
         scorer_(clf_, s.params.perception.gripper),
         vcloud_(DetectorKind::VCloud, s.params, scorer_),
         gpd_(DetectorKind::Gpd, s.params, scorer_),
@@ -331,8 +332,7 @@ class ClassifierDetectors final : public DetectorSource {
 DetectorSourceFactory classifier_detectors(const DetectorSetup& setup) {
   setup.params.validate();
   // A bad model fails here, not in a worker.
-  GraspClassifier probe(setup.model_path, GraspImageParams{}.channels,
-                        setup.params.perception.visibility.image_pixels, 1);
+  classifier_channels(setup.model_path, setup.params.perception.visibility.image_pixels);
   return [setup] { return std::make_unique<ClassifierDetectors>(setup); };
 }
 

@@ -45,6 +45,23 @@ GraspClassifier::GraspClassifier(const std::string& path, int channels, int pixe
 
 GraspClassifier::~GraspClassifier() = default;
 
+int classifier_channels(const std::string& path, int pixels) {
+  std::string why;
+  for (int channels : {15, 17, 3}) {
+    try {
+      GraspClassifier probe(path, channels, pixels, 1);
+      return channels;
+    } catch (const Error& e) {
+      why = e.what();
+      // A missing or unreadable file is that, whatever the channels.
+      if (why.find("does not accept") == std::string::npos) throw;
+    }
+  }
+  throw Error(path +
+              ": model takes none of the grasp images vgrasp makes (15, 17 or 3 channels of " +
+              std::to_string(pixels) + " x " + std::to_string(pixels) + ")");
+}
+
 std::vector<float> GraspClassifier::score(const std::vector<GraspImage>& images, int batch) const {
   std::vector<float> scores;
   scores.reserve(images.size());

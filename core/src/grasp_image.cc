@@ -1,5 +1,6 @@
 #include "vgrasp/core/grasp_image.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "vgrasp/core/error.h"
@@ -22,7 +23,10 @@ GraspImageMaker::GraspImageMaker(const Cloud& cloud, const std::vector<Eigen::Ve
                                  const OccupancyMap& map, const GripperGeometry& g,
                                  const GraspImageParams& p)
     : p_(p) {
-  if (p.channels != 15 && p.channels != 3) throw Error("grasp image: channels must be 15 or 3");
+  if (p.channels != 15 && p.channels != 3 && p.channels != 17)
+    throw Error("grasp image: channels must be 15, 3 or 17");
+  if (p.channels == 17 && !(p.corridor >= 0 && p.corridor < 0.5 && p.fill_saturation > 0))
+    throw Error("grasp image: corridor must be in [0, 0.5) m and fill_saturation positive");
   if (p.pixels < 8 || p.pixels > 512) throw Error("grasp image: pixels must be in 8..512");
   if (!(p.volume_height > 0 && p.volume_height < 0.5))
     throw Error("grasp image: volume_height must be in (0, 0.5) m");
@@ -42,7 +46,8 @@ GraspImage GraspImageMaker::make(const GraspCandidate& c) const {
   img.data.assign(static_cast<size_t>(p_.channels) * N * N, 0.f);
   // Per projection and pixel: sums of |n| (3), of the depth coordinate, the point count; and for
   // the shadow, the sum of depth coordinates of unknown samples and their count.
-  const int projections = p_.channels == 15 ? 3 : 1;
+  const bool full = p_.channels >= 15;  // the 15 GPD channels (and for 17 the corridor)
+  const int projections = full ? 3 : 1;
   std::vector<float> acc(static_cast<size_t>(projections) * N * N * 7, 0.f);
   auto cell = [&](int proj, int row, int col) {
     return acc.data() + ((static_cast<size_t>(proj) * N + row) * N + col) * 7;
@@ -92,7 +97,7 @@ GraspImage GraspImageMaker::make(const GraspCandidate& c) const {
       a[4] += 1.f;
     }
   });
-  if (p_.channels == 15) {
+  if (full) {
     // Shadow: unknown voxels (no camera saw them) sampled at the map resolution through the volume.
     const double r = I.map.resolution();
     const int nx = static_cast<int>(std::ceil(depth / r)),
@@ -145,14 +150,14 @@ GraspImage GraspImageMaker::make(const GraspCandidate& c) const {
             else
               out(k) = a[k] / a[4];
           }
-          if (p_.channels == 15) out(3) = 1.f - a[3] / a[4];
+          if (full) out(3) = 1.f - a[3] / a[4];
         }
-        if (p_.channels == 15 && a[6] > 0) out(4) = a[5] / a[6];
+        if (full && a[6] > 0) out(4) = a[5] / a[6];
       }
   if (p_.dilate) {
     // The point channels (|n| and depth) of each empty pixel get the mean of their occupied
     // 3 x 3 neighbours' values; the shadow channel is already splatted per voxel footprint.
-    const int point_channels = p_.channels == 15 ? 4 : 3;
+    const int point_channels = full ? 4 : 3;
     const std::vector<float> before = img.data;
     for (int proj = 0; proj < projections; ++proj)
       for (int row = 0; row < N; ++row)
@@ -173,7 +178,68 @@ GraspImage GraspImageMaker::make(const GraspCandidate& c) const {
             img.data[(static_cast<size_t>(proj * 5 + k) * N + row) * N + col] = sum[k] / n;
         }
   }
+  if (p_.channels == 17) corridor(c, img);
   return img;
+}
+
+// Channels 15 and 16 (the header): the corridor's fill and unknown share, per P1-plane pixel.
+void GraspImageMaker::corridor(const GraspCandidate& c, GraspImage& img) const {
+  const auto& I = *impl_;
+  const int N = p_.pixels;
+  const double x0 = I.g.palm_x() - p_.corridor, x1 = I.g.depth, width = I.g.outer_diameter(),
+               height = std::max(p_.volume_height, 2.0 * I.g.wrist_radius);
+  auto pixel = [&](double x, double y, int& row, int& col) {
+    const double ux = (x - x0) / (x1 - x0), uy = (y + width / 2) / width;
+    if (ux < 0 || ux >= 1 || uy < 0 || uy >= 1) return false;
+    row = std::min(N - 1, static_cast<int>(ux * N));
+    col = std::min(N - 1, static_cast<int>(uy * N));
+    return true;
+  };
+  float* fill = img.data.data() + static_cast<size_t>(15) * N * N;
+  float* unknown = fill + static_cast<size_t>(N) * N;
+  const Eigen::Isometry3d T_hand_world = c.T_world_hand.inverse();
+  const Eigen::Vector3f centre_w =
+      (c.T_world_hand * Eigen::Vector3d(0.5 * (x0 + x1), 0, 0)).cast<float>();
+  const float radius =
+      static_cast<float>(0.5 * std::sqrt((x1 - x0) * (x1 - x0) + width * width + height * height));
+  I.grid.radius(centre_w, radius, [&](uint32_t i) {
+    const Eigen::Vector3d q = T_hand_world * I.cloud.points[i].cast<double>();
+    int row, col;
+    if (std::fabs(q.z()) >= height / 2 || !pixel(q.x(), q.y(), row, col)) return;
+    fill[row * N + col] += 1.f;
+  });
+  for (int k = 0; k < N * N; ++k) fill[k] = std::min(1.f, fill[k] / p_.fill_saturation);
+  // Unknown space sampled at the map's resolution through the corridor's box.
+  const double r = I.map.resolution();
+  const int nx = static_cast<int>(std::ceil((x1 - x0) / r)),
+            ny = static_cast<int>(std::ceil(width / r)),
+            nz = static_cast<int>(std::ceil(height / r));
+  const MapGridView view = I.map.grid_view();
+  std::vector<float> samples(static_cast<size_t>(N) * N, 0.f);
+  auto bin = [&](double u) { return std::clamp(static_cast<int>(u * N), 0, N - 1); };
+  for (int ix = 0; ix < nx; ++ix)
+    for (int iy = 0; iy < ny; ++iy) {
+      int seen_unknown = 0;
+      for (int iz = 0; iz < nz; ++iz) {
+        const Eigen::Vector3d q(x0 + (ix + 0.5) * (x1 - x0) / nx,
+                                -width / 2 + (iy + 0.5) * width / ny,
+                                -height / 2 + (iz + 0.5) * height / nz);
+        const Eigen::Vector3f w = (c.T_world_hand * q).cast<float>();
+        seen_unknown +=
+            view.states ? view.at(w) == 0 : I.map.state(w) == OccupancyMap::State::Unknown;
+      }
+      // A sample's footprint covers several pixels when the map is coarser than the image.
+      const double e = 1e-9;
+      const int r0 = bin(static_cast<double>(ix) / nx), r1 = bin((ix + 1.0) / nx - e),
+                c0 = bin(static_cast<double>(iy) / ny), c1 = bin((iy + 1.0) / ny - e);
+      for (int rr = r0; rr <= r1; ++rr)
+        for (int cc = c0; cc <= c1; ++cc) {
+          unknown[rr * N + cc] += static_cast<float>(seen_unknown) / nz;
+          samples[static_cast<size_t>(rr) * N + cc] += 1.f;
+        }
+    }
+  for (int k = 0; k < N * N; ++k)
+    if (samples[static_cast<size_t>(k)] > 0) unknown[k] /= samples[static_cast<size_t>(k)];
 }
 
 }  // namespace vgrasp

@@ -26,7 +26,10 @@ ClassifierScorer::ClassifierScorer(const GraspClassifier& classifier, const Grip
 std::vector<float> ClassifierScorer::score(const std::vector<GraspCandidate>& cands,
                                            const PerceptionResult& res, ScorerStats* stats) const {
   auto t = Clock::now();
-  const GraspImageMaker maker(res.mapped_cloud, res.normals, *res.map, g_, {});
+  GraspImageParams ip;  // the images the model was trained on: its channels and size
+  ip.channels = clf_.channels();
+  ip.pixels = clf_.pixels();
+  const GraspImageMaker maker(res.mapped_cloud, res.normals, *res.map, g_, ip);
   std::vector<GraspImage> images(cands.size());
   {
     // Images are independent: split them over the pipeline's threads.

@@ -8,9 +8,12 @@
 
 #include "vgrasp/core/atomic_file.h"
 #include "vgrasp/core/background.h"
+#include "vgrasp/core/detector.h"
 #include "vgrasp/core/error.h"
+#include "vgrasp/core/grasp_motion.h"
 #include "vgrasp/core/hand_clearance.h"
 #include "vgrasp/core/perception.h"
+#include "vgrasp/core/visibility_filter.h"
 #include "vgrasp/core/worker_processes.h"
 #include "vgrasp/sim/ground_truth.h"
 #include "vgrasp/sim/sim_backend.h"
@@ -25,8 +28,8 @@ struct Examples {
   std::vector<uint8_t> images;
   std::vector<int8_t> physics, geometric, cameras, background, on_background, outcome;
   std::vector<int16_t> target, closing_on_background;
-  std::vector<int8_t> approach_blocked;
-  std::vector<float> closing_gap;
+  std::vector<int8_t> approach_blocked, keypoints, reach_failure;
+  std::vector<float> closing_gap, visibility;
   std::vector<double> poses;
   std::vector<uint64_t> seeds;
   size_t n = 0;
@@ -65,6 +68,9 @@ void write_h5(const std::string& path, const Examples& e, const GraspImageParams
   put("approach_blocked", H5T_NATIVE_INT8, {n}, e.approach_blocked.data());
   put("closing_gap", H5T_NATIVE_FLOAT, {n}, e.closing_gap.data());
   put("closing_on_background", H5T_NATIVE_INT16, {n}, e.closing_on_background.data());
+  put("keypoints", H5T_NATIVE_INT8, {n}, e.keypoints.data());
+  put("visibility", H5T_NATIVE_FLOAT, {n}, e.visibility.data());
+  put("reach_failure", H5T_NATIVE_INT8, {n}, e.reach_failure.data());
   H5Fclose(f);
   if (!ok) {
     std::remove(tmp.c_str());
@@ -108,6 +114,9 @@ void append_h5(const std::string& path, Examples& e, const GraspImageParams& ip)
   get("approach_blocked", H5T_NATIVE_INT8, e.approach_blocked, 1);
   get("closing_gap", H5T_NATIVE_FLOAT, e.closing_gap, 1);
   get("closing_on_background", H5T_NATIVE_INT16, e.closing_on_background, 1);
+  get("keypoints", H5T_NATIVE_INT8, e.keypoints, 1);
+  get("visibility", H5T_NATIVE_FLOAT, e.visibility, 1);
+  get("reach_failure", H5T_NATIVE_INT8, e.reach_failure, 1);
   H5Fclose(f);
   if (!ok) throw Error(path + ": reading the worker's HDF5 shard failed");
   e.n += n;
@@ -116,6 +125,22 @@ void append_h5(const std::string& path, Examples& e, const GraspImageParams& ip)
 }  // namespace
 
 namespace {
+
+// Step VII's feasibility test (detector.h, first_feasible) with its first failure as a code:
+// kReachFailures' index; 0 = reachable.
+int8_t reach_failure(const GraspCandidate& c, const Kinematics& kin, const JointVector& current,
+                     const DetectorParams& p) {
+  const GripperGeometry& g = p.perception.gripper;
+  for (double side : {-0.5, 0.5})
+    if ((c.T_world_hand * Eigen::Vector3d(g.depth, side * g.max_aperture, 0)).z() <
+        p.min_tip_height)
+      return 1;
+  const GraspReach r = reach_grasp(kin, c.T_world_hand, current, p.motion, p.joint_limit_margin);
+  if (r.grasp) return 0;
+  for (size_t i = 2; i < kReachFailures.size(); ++i)
+    if (r.failure == kReachFailures[i]) return static_cast<int8_t>(i);
+  throw Error("training data: unknown reach failure '" + r.failure + "'");
+}
 
 int outcome_code(const std::string& o) {
   for (size_t i = 0; i < kPhysicsOutcomes.size(); ++i)
@@ -158,6 +183,9 @@ void generate_rounds(const TrainingDataParams& p, int r0, int r1, Examples& ex, 
     if (p.clearance.reject_background_closing) pp.candidates.background = bg.get();
     Rng rng(seed, 11);
     const PerceptionResult res = perceive(obs.frames, pp, rng);
+    DetectorParams reach;  // step VII's feasibility test with the detectors' defaults
+    reach.perception = pp;
+    reach.motion = p.physics_params.motion;
     const GraspImageMaker maker(res.mapped_cloud, res.normals, *res.map, pp.gripper, p.image);
     // The clearance of every example, recorded whether or not step IV applied the tests.
     const PointGrid grid(res.mapped_cloud.points, pp.workspace, 0.01);
@@ -213,6 +241,12 @@ void generate_rounds(const TrainingDataParams& p, int r0, int r1, Examples& ex, 
       ex.approach_blocked.push_back(static_cast<int8_t>(hc.approach_blocked));
       ex.closing_gap.push_back(static_cast<float>(hc.closing_gap));
       ex.closing_on_background.push_back(static_cast<int16_t>(hc.closing_on_background));
+      // Step V's verdicts and step VII's feasibility, as the vcloud detector would test them
+      // (recorded for every example: the filters' recall is measured on them).
+      ex.keypoints.push_back(static_cast<int8_t>(check_key_points(c, *res.map, pp.gripper)));
+      ex.visibility.push_back(static_cast<float>(
+          grasp_images(c, *res.map, pp.gripper, pp.visibility.image_pixels).visibility()));
+      ex.reach_failure.push_back(reach_failure(c, backend.kinematics(), backend.joints(), reach));
       for (int i = 0; i < 4; ++i)
         for (int j = 0; j < 4; ++j) ex.poses.push_back(c.T_world_hand.matrix()(i, j));
       ex.seeds.push_back(seed);

@@ -294,3 +294,73 @@ TEST(GraspImage, MirroringTheHandAcrossItsClosingDirectionMirrorsTheImage) {
     if (dilate) EXPECT_GT(set, set_plain + set_plain / 10);
   }
 }
+
+// The 17-channel image's corridor (grasp_image.h): a hand-built scene where the expected pixels
+// follow from the geometry. A top-down hand over the 4 x 4 x 6 cm box, fingertips 3 cm below its
+// top; the corridor's rows run from the palm's start at the pre-grasp pose (palm_x - 6 cm,
+// row 0) to the fingertips (row 59), over 148 mm: 2.47 mm per row.
+TEST(GraspImage, TheCorridorChannelsShowAnObstacleOnTheWayInAndAnEmptyClosingRegion) {
+  GripperGeometry g;
+  GraspImageParams p17;
+  p17.channels = 17;
+  const double x0 = g.palm_x() - p17.corridor, row_m = (g.depth - x0) / 60;
+  auto top_down = [&](const Eigen::Vector3d& at_box_top) {
+    GraspCandidate c;
+    c.T_world_hand.linear().col(0) = Eigen::Vector3d(0, 0, -1);
+    c.T_world_hand.linear().col(1) = Eigen::Vector3d(0, 1, 0);
+    c.T_world_hand.linear().col(2) = Eigen::Vector3d(-1, 0, 0);
+    c.T_world_hand.translation() = at_box_top + Eigen::Vector3d(0, 0, g.depth - 0.03);
+    return c;
+  };
+  // The images of a scene seen by both rig cameras, with its normals from step IV's estimate.
+  auto image = [&](const std::vector<synthetic::Box>& boxes, const GraspCandidate& c,
+                   const GraspImageParams& ip) {
+    Scene s(boxes, {synthetic::rig_camera(0), synthetic::rig_camera(1)});
+    CandidateParams cp;
+    cp.num_candidates = 50;
+    Rng rng(1);
+    std::vector<Eigen::Vector3f> normals;
+    generate_candidates(s.cloud, *s.map, s.views, s.g, cp, rng, nullptr, &normals);
+    return GraspImageMaker(s.cloud, normals, *s.map, s.g, ip).make(c);
+  };
+  auto fill_in_rows = [](const GraspImage& im, int r0, int r1) {
+    double sum = 0;
+    for (int row = r0; row <= r1; ++row)
+      for (int col = 0; col < im.pixels; ++col) sum += im.at(15, row, col);
+    return sum;
+  };
+  const GraspCandidate c = top_down({0, 0, 0.06});
+  // The box's top lies 3 cm behind the fingertips: rows from (depth - 0.03 - x0) / row_m on.
+  const int top_row = static_cast<int>((g.depth - 0.03 - x0) / row_m);
+  const GraspImage clear = image({kBox}, c, p17);
+  ASSERT_EQ(clear.channels, 17);
+  for (float v : clear.data) ASSERT_TRUE(v >= 0.f && v <= 1.f);
+  // The 15 GPD channels are the 15-channel image's.
+  const GraspImage im15 = image({kBox}, c, GraspImageParams{});
+  for (size_t i = 0; i < im15.data.size(); ++i) ASSERT_EQ(im15.data[i], clear.data[i]) << i;
+  // Unobstructed: the box's top face fills the rows at its height; the corridor behind it
+  // (rows before top_row - 1) is empty and seen (free).
+  EXPECT_GT(fill_in_rows(clear, top_row - 1, top_row + 1), 5.0);
+  EXPECT_EQ(fill_in_rows(clear, 0, top_row - 3), 0.0);
+  // An obstacle in the corridor: a 2 cm slab 3 cm above the box top, across the hand's path (the
+  // palm passes through it on the way in). Its top face fills the rows 3-5 cm behind the box top.
+  const synthetic::Box slab{{-0.02, -0.05, 0.09}, {0.02, 0.05, 0.11}};
+  const GraspImage blocked = image({kBox, slab}, c, p17);
+  const int slab_row = static_cast<int>((g.depth - 0.03 - 0.05 - x0) / row_m);
+  ASSERT_GE(slab_row, 2);
+  EXPECT_GT(fill_in_rows(blocked, slab_row - 1, slab_row + 1), 5.0);
+  EXPECT_EQ(fill_in_rows(clear, slab_row - 1, slab_row + 1), 0.0);
+  // Below the slab's top the cameras see nothing: its inside and the space it shadows are unknown.
+  double unknown_clear = 0, unknown_blocked = 0;
+  for (int row = slab_row + 2; row < top_row - 2; ++row)
+    for (int col = 20; col < 40; ++col) {
+      unknown_clear += clear.at(16, row, col);
+      unknown_blocked += blocked.at(16, row, col);
+    }
+  EXPECT_GT(unknown_blocked, unknown_clear + 20.0);
+  // An empty closing region: the same hand 12 cm beside the box, its fingertips 3 cm above the
+  // ground plane: nothing in the corridor or between the fingers, where the box filled 20+ pixels.
+  const GraspImage empty = image({kBox}, top_down({0.12, 0, 0.06}), p17);
+  EXPECT_EQ(fill_in_rows(empty, 0, 59), 0.0);
+  EXPECT_GT(fill_in_rows(clear, top_row, 59), 20.0);
+}

@@ -70,3 +70,18 @@ TEST(Classifier, TheShippedModelLoadsForTheDescriptorAndScoresInRange) {
   EXPECT_NEAR(alone[0], s[1], 1e-5f);
   EXPECT_THROW(GraspClassifier(path, 3, 60), Error);
 }
+
+// The experiment runs whichever model it is given: the channels come from the model, so the
+// shipped 15-channel LeNet reads as 15, and a file that is no model is still the file's error.
+TEST(Classifier, TheChannelsAModelTakesAreReadFromIt) {
+  const std::string path = std::string(VGRASP_SOURCE_DIR) + "/models/classifier/lenet_15ch.onnx";
+  EXPECT_EQ(classifier_channels(path, 60), 15);
+  try {
+    classifier_channels("/nonexistent/lenet.onnx", 60);
+    ADD_FAILURE() << "no error for a missing model";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not found"), std::string::npos) << e.what();
+  }
+  // 30 x 30 images fit no LeNet trained on 60 x 60 (its first dense layer's size differs).
+  EXPECT_THROW(classifier_channels(path, 30), Error);
+}

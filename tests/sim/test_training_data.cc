@@ -94,6 +94,26 @@ TEST(TrainingData, ATinyRunWritesImagesAndBothLabelsToHdf5) {
   }
   EXPECT_EQ(phys_pos, st.physics_positive);
   EXPECT_EQ(geo_pos, st.geometric_positive);
+  // The later steps' verdicts: V_g a share, key points a KeyPointVerdict, and reach's first
+  // failure "fingertips below the table" exactly where the hand pose puts a fingertip lower than
+  // the detectors' 3 mm (computed here from the pose and the KG-2's geometry).
+  const auto vis = read<float>(f, "visibility", H5T_NATIVE_FLOAT, 12);
+  const auto kp = read<int8_t>(f, "keypoints", H5T_NATIVE_INT8, 12);
+  const auto reach = read<int8_t>(f, "reach_failure", H5T_NATIVE_INT8, 12);
+  const auto pose = read<double>(f, "hand_pose", H5T_NATIVE_DOUBLE, 12 * 16);
+  ASSERT_EQ(reach.size(), 12u);
+  ASSERT_EQ(pose.size(), 12u * 16);
+  const GripperGeometry g;
+  for (int i = 0; i < 12; ++i) {
+    EXPECT_TRUE(vis[i] >= 0.f && vis[i] <= 1.f) << vis[i];
+    EXPECT_TRUE(kp[i] >= 0 && kp[i] <= 3) << int(kp[i]);
+    ASSERT_TRUE(reach[i] >= 0 && reach[i] < static_cast<int>(kReachFailures.size()));
+    const Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> T(&pose[16 * i]);
+    double low = 1e9;
+    for (double side : {-0.5, 0.5})
+      low = std::min(low, (T * Eigen::Vector4d(g.depth, side * g.max_aperture, 0, 1)).z());
+    EXPECT_EQ(reach[i] == 1, low < 0.003) << i << ": lowest fingertip at " << low << " m";
+  }
   const auto img = read<uint8_t>(f, "images", H5T_NATIVE_UINT8, 12 * 15 * 3600);
   size_t nonzero = 0;
   for (uint8_t v : img) nonzero += v > 0;

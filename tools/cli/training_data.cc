@@ -26,7 +26,8 @@ constexpr uint64_t kFirstTrainingSeed = 100000;
 // Every setting that changes the examples: a folder of parts made with others is refused.
 std::map<std::string, std::string> manifest_of(const sim::TrainingDataParams& p, const Options& o) {
   std::map<std::string, std::string> m;
-  for (const char* k : {"--seed", "--rounds", "--per-round", "--candidates", "--carry-time"})
+  for (const char* k :
+       {"--seed", "--rounds", "--per-round", "--candidates", "--carry-time", "--channels"})
     m[k] = o.text(k).value_or("default");
   for (const char* k : {"--geometric-only", "--skip-background", "--dilate", "--clearance",
                         "--label-v4", "--full-label"})
@@ -81,6 +82,12 @@ int run(const Options& o) {
     p.clearance.reject_background_closing = true;
   }
   p.image.dilate = o.flag("--dilate");
+  if (const auto ch = o.integer("--channels", 3, 17)) {
+    if (*ch != 3 && *ch != 15 && *ch != 17)
+      throw Error("--channels: expected 3, 15 or 17, got " + std::to_string(*ch));
+    p.image.channels = static_cast<int>(*ch);
+  }
+  p.image.corridor = p.physics_params.motion.pregrasp;
   const double carry =
       o.number("--carry-time", 0.0, 10.0).value_or(sim::PhysicsLabelParams{}.carry_time);
   p.physics_params.carry = carry > 0;
@@ -148,6 +155,9 @@ const Command& training_data_command() {
        {"--geometric-only", nullptr, "GPD's geometric label only (no physics trial; fast)"},
        {"--skip-background", nullptr, "no samples on the empty field's surface"},
        {"--dilate", nullptr, "GPD-style image fill"},
+       {"--channels", "C",
+        "grasp image channels: 15 (the paper's), 3, or 17 (15 + the approach corridor's fill and "
+        "unknown space; core/grasp_image.h) (default 15)"},
        {"--clearance", nullptr,
         "step IV's approach and closing-region tests, as the experiment's --clearance"},
        {"--label-v4", nullptr,

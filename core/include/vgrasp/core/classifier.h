@@ -29,6 +29,8 @@ class GraspClassifier {
   std::vector<float> score(const std::vector<GraspImage>& images, int batch = 32) const;
 
   const std::string& path() const { return path_; }
+  int channels() const { return channels_; }
+  int pixels() const { return pixels_; }
 
  private:
   struct Impl;
@@ -36,6 +38,10 @@ class GraspClassifier {
   std::string path_;
   int channels_, pixels_;
 };
+
+// The grasp-image channels a model takes, of those GraspImageMaker makes (15, 17, 3; tried in
+// that order on one all-zero image each); throws naming the file when it takes none of them.
+int classifier_channels(const std::string& onnx_path, int pixels);
 
 // The paper's mapping of the two logits to a score.
 inline float logits_to_score(float bad, float good) { return std::tanh(0.5f * (good - bad)); }

@@ -7,6 +7,16 @@
 // Each projection has 5 channels — |normal| x, y, z in the hand frame, depth, and shadow — so
 // 15 channels of 60 × 60 (the 3-channel variant keeps P1's normals).
 //
+// The 17-channel variant (ours) adds what fails most often and the 15 channels cannot show, as
+// the measured negatives are approach collisions and closings on nothing (bench/runs): the
+// 15 channels plus two views of the corridor the open hand sweeps, in P1's plane (rows along the
+// approach, columns along the closing direction) but reaching back from the fingertips to the
+// palm's start at the pre-grasp pose (GripperGeometry::palm_x() - corridor) and through the
+// wrist's height (±wrist_radius):
+//   15: fill — points per pixel column / fill_saturation, capped at 1 (how full the closing region
+//       is, and whatever stands in the corridor);
+//   16: unknown — the share of the column's map-resolution samples no camera saw.
+//
 // Where we depart from GPD, and why:
 //  - normals are averaged per pixel (GPD blends them incrementally, so the last point dominates);
 //  - depth is the mean normalised coordinate along the projection axis, 1 = nearest the viewer;
@@ -31,9 +41,13 @@ namespace vgrasp {
 
 struct GraspImageParams {
   int pixels = 60;              // paper §2.4 / GPD: 60 × 60
-  int channels = 15;            // 15 (GPD's default) or 3
+  int channels = 15;            // 15 (GPD's default), 3, or 17 (15 + the corridor, above)
   double volume_height = 0.04;  // m along the hand axis (GPD image volume: |z| < 0.02)
   bool dilate = false;          // fill empty pixels from their 3 × 3 neighbours (see above)
+  // The 17-channel corridor: m swept back from the palm (the pre-grasp distance, GraspMotion),
+  // and the point count that fills a pixel.
+  double corridor = 0.06;
+  float fill_saturation = 4.f;
 };
 
 // The descriptor of one candidate: channel-major [channel][row][col], floats in [0, 1].
@@ -58,6 +72,7 @@ class GraspImageMaker {
   const GraspImageParams& params() const { return p_; }
 
  private:
+  void corridor(const GraspCandidate& c, GraspImage& img) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   GraspImageParams p_;

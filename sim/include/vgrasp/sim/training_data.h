@@ -59,6 +59,14 @@ inline const std::array<const char*, 8> kPhysicsOutcomes = {"lifted",
                                                             "dropped",
                                                             "dropped while carried"};
 
+// reach_failure codes: step VII's first failed test (detector.h; grasp_motion.h's words).
+inline const std::array<const char*, 6> kReachFailures = {"reachable",
+                                                          "fingertips below the table",
+                                                          "no IK for the grasp pose",
+                                                          "too near a joint limit",
+                                                          "no IK along the approach",
+                                                          "no IK along the lift"};
+
 struct TrainingDataStats {
   int rounds = 0, examples = 0, physics_positive = 0, geometric_positive = 0;
 };
@@ -69,7 +77,10 @@ struct TrainingDataStats {
 // the empty field's surface), target_object int16 [n] (pool index of the object the grasp aims
 // at, grasp_target(); -1: none), physics_outcome int8 [n] (index in kPhysicsOutcomes; -1: not
 // computed), approach_blocked int8 [n], closing_gap float32 [n] (m), closing_on_background int16
-// [n] (hand_clearance.h, with the pre-grasp distance and the empty field)); written to PATH.tmp and
+// [n] (hand_clearance.h, with the pre-grasp distance and the empty field)), keypoints int8 [n]
+// (step V's key-point verdict, KeyPointVerdict: 0 pass), visibility float32 [n] (V_g, paper §3.2),
+// reach_failure int8 [n] (step VII's feasibility from the arm's configuration at the
+// observation: index in kReachFailures, 0 = reachable)); written to PATH.tmp and
 // renamed. Deterministic per parameters.
 TrainingDataStats generate_training_data(const TrainingDataParams& p, const std::string& path);
 
