@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   }
   std::printf("vgrasp classifier benchmark: steps seed 200, %zu candidates, %d repetitions\n",
               res.candidates.size(), reps);
-  std::printf("model %s\n\n", model.c_str());
+  std::printf("models %s and lenet_17ch.onnx\n\n", model.c_str());
 
   const GraspImageMaker maker(res.mapped_cloud, res.normals, *res.map, pp.gripper, {});
   std::vector<GraspImage> images;
@@ -67,6 +67,24 @@ int main(int argc, char** argv) {
     const double ms17 = median(t17) / static_cast<double>(res.candidates.size());
     std::printf("grasp images (17 x 60 x 60), 1 thread: %.3f ms each, %.0f images/s\n\n", ms17,
                 1000.0 / ms17);
+    // The shipped 17-channel LeNet on the reference's batch, in chunks of 32.
+    std::vector<GraspImage> b;
+    for (size_t i = 0; i < 400; ++i)
+      b.push_back(maker17.make(res.candidates[i % res.candidates.size()]));
+    for (int threads : {1, 2}) {
+      const GraspClassifier clf17(root + "/models/classifier/lenet_17ch.onnx", 17, 60, threads);
+      clf17.score(b, 32);  // warm-up
+      std::vector<double> t;
+      for (int r = 0; r < reps; ++r) {
+        const auto a = clk::now();
+        clf17.score(b, 32);
+        t.push_back(ms_since(a));
+      }
+      std::printf(
+          "lenet_17ch.onnx, %d thread(s), 400 images in chunks of 32: %.1f ms, %.0f images/s\n",
+          threads, median(t), 400000.0 / median(t));
+    }
+    std::printf("\nlenet_15ch.onnx (the paper's input):\n");
   }
 
   std::printf("%-8s %8s %8s %14s %14s\n", "threads", "batch", "chunk", "ms per batch", "images/s");

@@ -98,21 +98,48 @@ def table(d, title, min_visibility):
         f"{KEYPOINTS[k]} {int((good & (kp == k)).sum())}" for k in range(len(KEYPOINTS))) + "\n")
 
 
+def summary(groups, min_visibility):
+    """One row per group: the liftable grasps each step removes, in order, of those reaching it."""
+    names = [n for n, _ in steps(groups[0][1], min_visibility)]
+    print("| setting | hands | lift | " + " | ".join(names) + " | liftable left |")
+    print("|---|---:|---:|" + "---:|" * (len(names) + 1))
+    for title, d in groups:
+        good = d["label_physics"] == 1
+        alive = np.ones(len(good), bool)
+        cells = []
+        for _, rm in steps(d, min_visibility):
+            into_good, gone_good = int((alive & good).sum()), int((alive & rm & good).sum())
+            cells.append(f"{gone_good} of {into_good} ({pct(gone_good, into_good)})")
+            alive &= ~rm
+        left = int((alive & good).sum())
+        print(f"| {title} | {len(good)} | {int(good.sum())} | " + " | ".join(cells) +
+              f" | {left} ({pct(left, int(good.sum()))}) |")
+    print()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--data", nargs="+", required=True, help="HDF5 files of `vgrasp training-data` (without --clearance)")
+    ap.add_argument("--summary", action="store_true", help="the one-table summary only")
     ap.add_argument("--min-visibility", type=float, default=0.9, help="V_g threshold (paper §3.2: 0.9)")
     a = ap.parse_args()
     d = load(a.data)
     if len(d["label_physics"]) == 0:
         sys.exit("filter_recall: no labelled examples")
-    table(d, "all", a.min_visibility)
+    groups = []
     for cams in (1, 2):
         for code, name in BACKGROUNDS.items():
             sel = (d["background"] == code) & (d["cameras"] == cams)
             if sel.any():
-                table({k: v[sel] for k, v in d.items()}, f"{name}, {cams} camera{'s' if cams > 1 else ''}",
-                      a.min_visibility)
+                groups.append((f"{name}, {cams} camera{'s' if cams > 1 else ''}",
+                               {k: v[sel] for k, v in d.items()}))
+    groups.append(("all", d))
+    print("Liftable grasps each step removes, in the vcloud detector's order, of those reaching it\n")
+    summary(groups, a.min_visibility)
+    if a.summary:
+        return
+    for title, g in [groups[-1]] + groups[:-1]:
+        table(g, title, a.min_visibility)
 
 
 if __name__ == "__main__":

@@ -72,10 +72,15 @@ TEST(Classifier, TheShippedModelLoadsForTheDescriptorAndScoresInRange) {
 }
 
 // The experiment runs whichever model it is given: the channels come from the model, so the
-// shipped 15-channel LeNet reads as 15, and a file that is no model is still the file's error.
+// paper's 15-channel LeNet reads as 15, the shipped one as 17, and a file that is no model is
+// still the file's error.
 TEST(Classifier, TheChannelsAModelTakesAreReadFromIt) {
   const std::string path = std::string(VGRASP_SOURCE_DIR) + "/models/classifier/lenet_15ch.onnx";
   EXPECT_EQ(classifier_channels(path, 60), 15);
+  // The shipped model takes the 17-channel images (grasp_image.h).
+  EXPECT_EQ(classifier_channels(
+                std::string(VGRASP_SOURCE_DIR) + "/models/classifier/lenet_17ch.onnx", 60),
+            17);
   try {
     classifier_channels("/nonexistent/lenet.onnx", 60);
     ADD_FAILURE() << "no error for a missing model";

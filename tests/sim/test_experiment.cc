@@ -72,7 +72,7 @@ TEST(Experiment, SameSeedsAndConfigGiveTheSameTrialLogByteForByte) {
 // exactly.
 TEST(Experiment, TheCommittedTable2RoundIsReproduced) {
   bench::DetectorSetup ds;
-  ds.model_path = kRoot + "/models/classifier/lenet_15ch.onnx";
+  ds.model_path = kRoot + "/models/classifier/lenet_17ch.onnx";
   ds.params.perception.candidates.approach_sweep = ds.params.motion.pregrasp;  // --clearance
   ds.params.perception.candidates.reject_background_closing = true;
   sim::SimRoundOptions so;

@@ -241,7 +241,7 @@ int run(const Options& o) {
   }
   bench::DetectorSetup ds;
   ds.model_path = o.text("--model").value_or(
-      (fs::path(VGRASP_SOURCE_DIR) / "models/classifier/lenet_15ch.onnx").string());
+      (fs::path(VGRASP_SOURCE_DIR) / "models/classifier/lenet_17ch.onnx").string());
   ds.params = rc.detector;
   ds.registered = registered;
   if (external) {
