@@ -13,6 +13,7 @@ foreach(t test_training_data test_classifier_end_to_end)
   target_link_libraries(${t} PRIVATE ${HDF5_C_LIBRARIES})
   target_include_directories(${t} PRIVATE ${HDF5_C_INCLUDE_DIRS})
 endforeach()
+vgrasp_uses_cli(test_training_data)  # the command's --channels
 vgrasp_test(test_fast_paths sim/test_fast_paths.cc)
 vgrasp_test(test_experiment sim/test_experiment.cc)
 target_link_libraries(test_experiment PRIVATE nlohmann_json::nlohmann_json)

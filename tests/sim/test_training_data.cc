@@ -186,3 +186,28 @@ TEST(TrainingData, TheFastLabelDecidesAsTheFullOneOnAFixedSet) {
   std::filesystem::remove(fast_path);
   std::filesystem::remove(full_path);
 }
+
+// The command line's image variant: --channels 17 writes 17-channel images; a count the image
+// maker does not make is one error naming the option and what it takes, and writes no file.
+TEST(TrainingData, TheCommandWritesTheImageVariantAskedForAndRefusesOthers) {
+  const auto dir = vgrasp::test::temp_dir();
+  const std::string out = (dir / "vgrasp_channels17.h5").string(),
+                    bad = (dir / "vgrasp_channels16.h5").string(),
+                    log = (dir / "channels.log").string();
+  std::filesystem::remove(bad);
+  const std::string base = std::string(VGRASP_BINARY) +
+                           " training-data --rounds 1 --per-round 2 --geometric-only --candidates "
+                           "200 --seed 500000 --channels ";
+  ASSERT_EQ(std::system((base + "17 --out " + out + " > " + log + " 2>&1").c_str()), 0)
+      << vgrasp::test::read_text(log);
+  const hid_t f = H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(dims_of(f, "images"), (std::vector<hsize_t>{2, 17, 60, 60}));
+  H5Fclose(f);
+  EXPECT_NE(std::system((base + "16 --out " + bad + " > " + log + " 2>&1").c_str()), 0);
+  const std::string msg = vgrasp::test::read_text(log);
+  EXPECT_NE(msg.find("--channels"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("3, 15 or 17"), std::string::npos) << msg;
+  EXPECT_FALSE(std::filesystem::exists(bad));
+  std::filesystem::remove(out);
+}
