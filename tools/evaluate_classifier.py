@@ -19,7 +19,7 @@ from onnx import numpy_helper
 import torch
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from train_classifier import LeNet, metrics  # noqa: E402
+from train_classifier import make_net, metrics  # noqa: E402
 
 BACKGROUNDS = {0: "steps", 1: "pillars", 2: "table top"}  # SceneConfig::Background::Type
 
@@ -27,7 +27,7 @@ BACKGROUNDS = {0: "steps", 1: "pillars", 2: "table top"}  # SceneConfig::Backgro
 def load_onnx(path, channels, pixels):
     model = onnx.load(path)
     weights = [numpy_helper.to_array(t) for t in model.graph.initializer]
-    net = LeNet(channels, pixels)
+    net = make_net(channels, pixels)
     params = list(net.parameters())
     shapes = sorted(weights, key=lambda w: -w.size)  # match by shape, not by initializer order
     out = []
@@ -44,12 +44,13 @@ def load_onnx(path, channels, pixels):
 
 
 def model_channels(path):
-    """The input channels of an ONNX LeNet: its first convolution's weight [20, C, 5, 5]."""
+    """The input channels of an ONNX model of tools/train_classifier.py: the LeNet's first
+    convolution [20, C, 5, 5], or the PointNet's [64, 4, 1, 1]."""
     model = onnx.load(path)
     convs = [numpy_helper.to_array(t) for t in model.graph.initializer
-             if len(t.dims) == 4 and t.dims[0] == 20]
+             if len(t.dims) == 4 and (t.dims[0] == 20 or (t.dims[0] == 64 and t.dims[1] == 4))]
     if len(convs) != 1:
-        sys.exit(f"evaluate_classifier: {path}: not the LeNet of tools/train_classifier.py")
+        sys.exit(f"evaluate_classifier: {path}: not a model of tools/train_classifier.py")
     return int(convs[0].shape[1])
 
 
@@ -123,6 +124,9 @@ def main():
         x = d["images"]
         # A model of fewer channels reads their first ones (a 15-channel model on 17-channel data).
         ch = model_channels(model)
+        if (ch == 4) != (x.shape[1] == 4):
+            sys.exit(f"evaluate_classifier: {model} takes {'point lists' if ch == 4 else 'grasp images'}, "
+                     f"the data holds {'point lists' if x.shape[1] == 4 else 'grasp images'}")
         if ch > x.shape[1]:
             sys.exit(f"evaluate_classifier: {model} takes {ch} channels, the data has {x.shape[1]}")
         x = x[:, :ch]

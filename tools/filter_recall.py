@@ -5,8 +5,10 @@
 Every example of a training-data file records, besides its label, what each later step would
 decide for it: step IV's clearance tests (approach_blocked, closing_on_background), step V's
 key-point verdict (keypoints; paper §3.1) and V_g (visibility; paper §3.2, threshold 0.9), and
-step VII's feasibility (reach_failure: the first test that failed, 0 = reachable). Generate the file without --clearance, so that the clearance
-tests' own recall is measured too. Prints Markdown tables per background and camera count:
+step VII's feasibility (reach_failure: the first test that failed, 0 = reachable). With
+--palm-sight the key points are judged as with the experiment's --palm-sight (keypoints_sight:
+the palm key point also passes where a camera saw past it). Generate the file without
+--clearance, so that the clearance tests' own recall is measured too. Prints Markdown tables per background and camera count:
 
   - "in order": the steps as the vcloud detector applies them (clearance, key points, V_g,
     reach); for each, the candidates that reach it, how many it removes, and of the liftable ones
@@ -28,9 +30,9 @@ REACH = ["reachable", "fingertips below the table", "no IK for the grasp pose", 
          "no IK along the approach", "no IK along the lift"]  # sim/training_data.h, kReachFailures
 
 
-def load(paths):
+def load(paths, palm_sight):
     need = ["label_physics", "background", "cameras", "approach_blocked", "closing_on_background",
-            "keypoints", "visibility", "reach_failure", "hand_pose"]
+            "keypoints_sight" if palm_sight else "keypoints", "visibility", "reach_failure", "hand_pose"]
     out = {k: [] for k in need}
     for path in paths:
         try:
@@ -40,6 +42,8 @@ def load(paths):
         except (OSError, KeyError) as e:
             sys.exit(f"filter_recall: {path}: not a training-data file with the filters' verdicts ({e})")
     d = {k: np.concatenate(v) for k, v in out.items()}
+    if palm_sight:
+        d["keypoints"] = d.pop("keypoints_sight")
     keep = d["label_physics"] >= 0
     return {k: v[keep] for k, v in d.items()}
 
@@ -121,9 +125,11 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--data", nargs="+", required=True, help="HDF5 files of `vgrasp training-data` (without --clearance)")
     ap.add_argument("--summary", action="store_true", help="the one-table summary only")
+    ap.add_argument("--palm-sight", action="store_true",
+                    help="key points with the palm's line-of-sight extension (keypoints_sight)")
     ap.add_argument("--min-visibility", type=float, default=0.9, help="V_g threshold (paper §3.2: 0.9)")
     a = ap.parse_args()
-    d = load(a.data)
+    d = load(a.data, a.palm_sight)
     if len(d["label_physics"]) == 0:
         sys.exit("filter_recall: no labelled examples")
     groups = []

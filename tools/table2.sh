@@ -4,12 +4,14 @@
 # again after an interruption (results/table2/rounds keeps the finished rounds). Writes
 # results/table2/{trials.jsonl, timings.jsonl, table2.md, table2.csv, failures.md, fig15-17}.
 # Both detectors run with step IV's clearance tests (--clearance, core/hand_clearance.h), the
-# candidates the shipped classifier was trained on (models/classifier/README.md, issue 13).
+# candidates the shipped classifier was trained on (models/classifier/README.md), and step V's
+# palm key point passes where a camera saw past it (--palm-sight, core/visibility_filter.h; only
+# the vcloud detector applies step V). Both are extensions, recorded in results/table2/manifest.json.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./tools/build.sh release
 out=${OUT:-results/table2}
 start=$(date +%s)
-./build/release/tools/vgrasp experiment --full --clearance --jobs 2 --out "$out" "$@"
+./build/release/tools/vgrasp experiment --full --clearance --palm-sight --jobs 2 --out "$out" "$@"
 /usr/bin/python3 tools/plot_results.py "$out"
 echo "wall time: $(( $(date +%s) - start )) s"

@@ -84,6 +84,39 @@ def dilate_fill(x):
     return out
 
 
+class PointNet(nn.Module):
+    """A PointNet (Qi et al. 2017) on the point lists of `vgrasp training-data --channels 4`, as
+    PointNetGPD (Liang et al. 2019) classifies the points in the hand frame: a shared per-point
+    MLP as 1x1 convolutions over the list's [4, side, side] grid (x, y, z, fill), a max over all
+    points (the set's order does not matter), then two dense layers. Plain ReLUs, no batch norm,
+    so that OpenCV's dnn runs the exported graph as it is."""
+
+    def __init__(self, channels: int, pixels: int):
+        super().__init__()
+        self.features = nn.Sequential(
+            nn.Conv2d(channels, 64, 1), nn.ReLU(), nn.Conv2d(64, 64, 1), nn.ReLU(),
+            nn.Conv2d(64, 128, 1), nn.ReLU(), nn.MaxPool2d(pixels))
+        self.classifier = nn.Sequential(
+            nn.Flatten(), nn.Linear(128, 64), nn.ReLU(), nn.Dropout(0.3), nn.Linear(64, 2))
+
+    def forward(self, x):
+        return self.classifier(self.features(x))
+
+
+def make_net(channels: int, pixels: int):
+    """The network of an input variant: the point list (4 channels) or a grasp image."""
+    return PointNet(channels, pixels) if channels == 4 else LeNet(channels, pixels)
+
+
+def mirror_points(x):
+    """Mirrors uint8 point lists [n, 4, s, s] across the closing direction: u_y -> 1 - u_y for
+    every listed point (an empty list, fill 0, stays all zero)."""
+    x = x.clone()
+    listed = x[:, 3] > 0
+    x[:, 1] = torch.where(listed, 255 - x[:, 1], x[:, 1])
+    return x
+
+
 def mirror_closing(x):
     """Mirrors uint8 grasp images [n, 15 or 17, p, p] across the hand's closing direction (y -> -y).
 
@@ -92,6 +125,8 @@ def mirror_closing(x):
     channels (3, 4) hold 1 - mean(u_y) on occupied pixels (0 = empty), so they become 1 - value
     there. |n| components do not change sign under a mirror.
     """
+    if x.shape[1] == 4:
+        return mirror_points(x)
     x = x.clone()
     if x.shape[1] == 3:  # P1's normals: columns flipped, |n| unchanged
         return torch.flip(x, dims=[3])
@@ -139,10 +174,11 @@ def main():
     ap.add_argument("--exclude-background", action="store_true",
                     help="drop examples whose sample lies on the background from training")
     ap.add_argument("--dilate", action="store_true", help="dilate the images (dilate_fill) before training")
-    ap.add_argument("--channels", type=int, choices=[3, 15, 17], default=15,
+    ap.add_argument("--channels", type=int, choices=[3, 4, 15, 17], default=15,
                     help="3: P1's normals only (channels 0-2); 15: the paper's 15 channels (the first "
                          "15 of 17-channel images: the same examples); 17: with the approach corridor "
-                         "(core/grasp_image.h; needs data from `vgrasp training-data --channels 17`)")
+                         "(core/grasp_image.h; needs data from `vgrasp training-data --channels 17`); "
+                         "4: the point lists of `--channels 4` data, trained as a PointNet")
     ap.add_argument("--threads", type=int, default=2, help="torch threads (2 trainings side by side: 1 each)")
     ap.add_argument("--max-examples", type=int, default=0, help="use at most this many training examples")
     a = ap.parse_args()
@@ -183,6 +219,9 @@ def main():
     rest = np.array([v for v in scenes if v not in held])
     if a.dilate:
         x = dilate_fill(x)
+    if (a.channels == 4) != (x.shape[1] == 4):
+        sys.exit(f"train_classifier: --channels {a.channels}: the data has {x.shape[1]} channels "
+                 "(point lists and images do not mix)")
     if a.channels > x.shape[1]:
         sys.exit(f"train_classifier: --channels {a.channels}: the data has {x.shape[1]} channels")
     if a.channels < x.shape[1]:
@@ -203,7 +242,7 @@ def main():
     xv = torch.from_numpy(x[test]); yv = torch.from_numpy(y[test])
     xval = torch.from_numpy(x[val]); yval = torch.from_numpy(y[val])
     channels, pixels = x.shape[1], x.shape[2]
-    net = LeNet(channels, pixels)
+    net = make_net(channels, pixels)
     # Class weights against imbalance: a net that calls everything negative must not look good.
     pos = max(1, int((yt == 1).sum())); neg = max(1, int((yt == 0).sum()))
     loss_fn = nn.CrossEntropyLoss(weight=torch.tensor([len(yt) / (2 * neg), len(yt) / (2 * pos)], dtype=torch.float32))

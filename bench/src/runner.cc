@@ -279,9 +279,8 @@ class ClassifierDetectors final : public DetectorSource {
  public:
   explicit ClassifierDetectors(const DetectorSetup& s)
       : setup_(s),
-        clf_(s.model_path,
-             classifier_channels(s.model_path, s.params.perception.visibility.image_pixels),
-             s.params.perception.visibility.image_pixels, s.params.perception.candidates.threads),
+        input_(classifier_input(s.model_path, s.params.perception.visibility.image_pixels)),
+        clf_(s.model_path, input_.channels, input_.pixels, s.params.perception.candidates.threads),
         scorer_(clf_, s.params.perception.gripper),
         vcloud_(DetectorKind::VCloud, s.params, scorer_),
         gpd_(DetectorKind::Gpd, s.params, scorer_),
@@ -320,6 +319,7 @@ class ClassifierDetectors final : public DetectorSource {
 
  private:
   DetectorSetup setup_;
+  ClassifierInput input_;
   GraspClassifier clf_;
   ClassifierScorer scorer_;
   Detector vcloud_, gpd_, heuristic_;
@@ -332,7 +332,7 @@ class ClassifierDetectors final : public DetectorSource {
 DetectorSourceFactory classifier_detectors(const DetectorSetup& setup) {
   setup.params.validate();
   // A bad model fails here, not in a worker.
-  classifier_channels(setup.model_path, setup.params.perception.visibility.image_pixels);
+  classifier_input(setup.model_path, setup.params.perception.visibility.image_pixels);
   return [setup] { return std::make_unique<ClassifierDetectors>(setup); };
 }
 

@@ -1,6 +1,7 @@
 #include "vgrasp/core/classifier.h"
 
 #include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/dnn.hpp>
 
 #include <filesystem>
@@ -45,12 +46,19 @@ GraspClassifier::GraspClassifier(const std::string& path, int channels, int pixe
 
 GraspClassifier::~GraspClassifier() = default;
 
-int classifier_channels(const std::string& path, int pixels) {
+ClassifierInput classifier_input(const std::string& path, int pixels) {
   std::string why;
-  for (int channels : {15, 17, 3}) {
+  // The wrong guesses are expected: OpenCV's own error log of each would read as a failure.
+  struct QuietOpenCv {
+    cv::utils::logging::LogLevel was =
+        cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    ~QuietOpenCv() { cv::utils::logging::setLogLevel(was); }
+  } quiet;
+  const ClassifierInput tries[] = {{15, pixels}, {17, pixels}, {3, pixels}, {4, kPointListSide}};
+  for (const ClassifierInput& t : tries) {
     try {
-      GraspClassifier probe(path, channels, pixels, 1);
-      return channels;
+      GraspClassifier probe(path, t.channels, t.pixels, 1);
+      return t;
     } catch (const Error& e) {
       why = e.what();
       // A missing or unreadable file is that, whatever the channels.
@@ -59,7 +67,8 @@ int classifier_channels(const std::string& path, int pixels) {
   }
   throw Error(path +
               ": model takes none of the grasp images vgrasp makes (15, 17 or 3 channels of " +
-              std::to_string(pixels) + " x " + std::to_string(pixels) + ")");
+              std::to_string(pixels) + " x " + std::to_string(pixels) + ", or 4 channels of " +
+              std::to_string(kPointListSide) + " x " + std::to_string(kPointListSide) + " points)");
 }
 
 std::vector<float> GraspClassifier::score(const std::vector<GraspImage>& images, int batch) const {

@@ -130,7 +130,9 @@ void trace_perception(const std::vector<Frame>& frames, const PerceptionParams& 
       ++survivors;
       continue;
     }
-    tp.fate = fate_of(check_key_points(c, *res.map, g));
+    tp.fate = fate_of(check_key_points(c, *res.map, g,
+                                       p.visibility.palm_line_of_sight ? &frames : nullptr,
+                                       p.visibility.sight_margin));
     if (tp.fate != CandidateFate::ReachedClassifier) continue;
     // Compared in double, as the filter does (V_g = 0.9 exactly is common: 54 of 60 pixels).
     const double vg = grasp_images(c, *res.map, g, p.visibility.image_pixels).visibility();

@@ -53,18 +53,26 @@ struct FateMark {
   float score;
 };
 
-// Step VII's feasibility of one grasp (Selection::feasible).
 std::optional<GraspIk> feasible_grasp(const GraspCandidate& c, const Kinematics& kin,
                                       const JointVector& current, const DetectorParams& p) {
+  return grasp_feasibility(c, kin, current, p).ik;
+}
+
+}  // namespace
+
+Feasibility grasp_feasibility(const GraspCandidate& c, const Kinematics& kin,
+                              const JointVector& current, const DetectorParams& p) {
   const GripperGeometry& g = p.perception.gripper;
   for (double side : {-0.5, 0.5}) {
     const Eigen::Vector3d tip = c.T_world_hand * Eigen::Vector3d(g.depth, side * g.max_aperture, 0);
-    if (tip.z() < p.min_tip_height) return std::nullopt;
+    if (tip.z() < p.min_tip_height) return {std::nullopt, "fingertips below the table"};
   }
   GraspReach r = reach_grasp(kin, c.T_world_hand, current, p.motion, p.joint_limit_margin);
-  if (!r.grasp) return std::nullopt;
-  return std::optional<GraspIk>(r.grasp->ik);
+  if (!r.grasp) return {std::nullopt, r.failure};
+  return {r.grasp->ik, ""};
 }
+
+namespace {
 
 // Steps VI and VII of one detection, on the candidates steps I-V left (paper §2.1, Fig. 3): the
 // scorer, the feasibility test, the detector's ranking and the choice, with the counts and

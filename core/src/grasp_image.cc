@@ -23,9 +23,10 @@ GraspImageMaker::GraspImageMaker(const Cloud& cloud, const std::vector<Eigen::Ve
                                  const OccupancyMap& map, const GripperGeometry& g,
                                  const GraspImageParams& p)
     : p_(p) {
-  if (p.channels != 15 && p.channels != 3 && p.channels != 17)
-    throw Error("grasp image: channels must be 15, 3 or 17");
-  if (p.channels == 17 && !(p.corridor >= 0 && p.corridor < 0.5 && p.fill_saturation > 0))
+  if (p.channels != 15 && p.channels != 3 && p.channels != 17 && p.channels != 4)
+    throw Error("grasp image: channels must be 15, 3, 17 or 4 (points)");
+  if ((p.channels == 17 || p.channels == 4) &&
+      !(p.corridor >= 0 && p.corridor < 0.5 && p.fill_saturation > 0))
     throw Error("grasp image: corridor must be in [0, 0.5) m and fill_saturation positive");
   if (p.pixels < 8 || p.pixels > 512) throw Error("grasp image: pixels must be in 8..512");
   if (!(p.volume_height > 0 && p.volume_height < 0.5))
@@ -37,6 +38,7 @@ GraspImageMaker::GraspImageMaker(const Cloud& cloud, const std::vector<Eigen::Ve
 GraspImageMaker::~GraspImageMaker() = default;
 
 GraspImage GraspImageMaker::make(const GraspCandidate& c) const {
+  if (p_.channels == 4) return points(c);
   const auto& I = *impl_;
   const int N = p_.pixels;
   const double depth = I.g.depth, width = I.g.outer_diameter(), height = p_.volume_height;
@@ -240,6 +242,40 @@ void GraspImageMaker::corridor(const GraspCandidate& c, GraspImage& img) const {
     }
   for (int k = 0; k < N * N; ++k)
     if (samples[static_cast<size_t>(k)] > 0) unknown[k] /= samples[static_cast<size_t>(k)];
+}
+
+// The point variant (the header): the corridor box's points as a list on the pixel grid.
+GraspImage GraspImageMaker::points(const GraspCandidate& c) const {
+  const auto& I = *impl_;
+  const int N = p_.pixels;
+  const size_t slots = static_cast<size_t>(N) * N;
+  const double x0 = I.g.palm_x() - p_.corridor, x1 = I.g.depth, width = I.g.outer_diameter(),
+               height = std::max(p_.volume_height, 2.0 * I.g.wrist_radius);
+  const Eigen::Isometry3d T_hand_world = c.T_world_hand.inverse();
+  const Eigen::Vector3d centre_h(0.5 * (x0 + x1), 0, 0);
+  const Eigen::Vector3f centre_w = (c.T_world_hand * centre_h).cast<float>();
+  const float radius =
+      static_cast<float>(0.5 * std::sqrt((x1 - x0) * (x1 - x0) + width * width + height * height));
+  std::vector<Eigen::Vector3f> found;  // unit-cube coordinates, in the grid's visiting order
+  I.grid.radius(centre_w, radius, [&](uint32_t i) {
+    const Eigen::Vector3d q = T_hand_world * I.cloud.points[i].cast<double>();
+    const double ux = (q.x() - x0) / (x1 - x0), uy = (q.y() + width / 2) / width,
+                 uz = (q.z() + height / 2) / height;
+    if (ux < 0 || ux >= 1 || uy < 0 || uy >= 1 || uz < 0 || uz >= 1) return;
+    found.emplace_back(static_cast<float>(ux), static_cast<float>(uy), static_cast<float>(uz));
+  });
+  GraspImage img;
+  img.channels = 4;
+  img.pixels = N;
+  img.data.assign(4 * slots, 0.f);
+  if (found.empty()) return img;
+  const float fill = std::min(1.f, static_cast<float>(found.size()) / static_cast<float>(slots));
+  for (size_t k = 0; k < slots; ++k) {
+    const size_t j = found.size() > slots ? k * found.size() / slots : k % found.size();
+    for (int ch = 0; ch < 3; ++ch) img.data[ch * slots + k] = found[j][ch];
+    img.data[3 * slots + k] = fill;
+  }
+  return img;
 }
 
 }  // namespace vgrasp

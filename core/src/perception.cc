@@ -52,7 +52,7 @@ PerceptionResult perceive(const std::vector<Frame>& frames, const PerceptionPara
   const auto t2 = clk::now();
   if (p.apply_visibility_filters)
     res.survivors = filter_by_visibility(res.candidates, *res.map, p.gripper, p.visibility,
-                                         &rep.filters, p.candidates.threads);
+                                         &rep.filters, p.candidates.threads, &frames);
   else
     res.survivors = res.candidates;
   rep.survivors = static_cast<int>(res.survivors.size());

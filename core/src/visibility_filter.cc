@@ -17,11 +17,26 @@ KeyPoints key_points(const GraspCandidate& c, const GripperGeometry& g) {
           c.T_world_hand * Eigen::Vector3d(g.depth / 2, y, 0)};
 }
 
+bool seen_free(const std::vector<Frame>& frames, const Eigen::Vector3d& p_world, double margin) {
+  for (const Frame& f : frames) {
+    const Eigen::Vector3d p = f.T_world_cam.inverse(Eigen::Isometry) * p_world;
+    if (!(p.z() > 0)) continue;
+    const long u = std::lround(f.K.fx * p.x() / p.z() + f.K.cx);
+    const long v = std::lround(f.K.fy * p.y() / p.z() + f.K.cy);
+    if (u < 0 || v < 0 || u >= f.K.width || v >= f.K.height) continue;
+    const float z = f.at(static_cast<int>(u), static_cast<int>(v));
+    if (std::isfinite(z) && z > p.z() + margin) return true;
+  }
+  return false;
+}
+
 KeyPointVerdict check_key_points(const GraspCandidate& c, const OccupancyMap& map,
-                                 const GripperGeometry& g) {
+                                 const GripperGeometry& g, const std::vector<Frame>* sight,
+                                 double sight_margin) {
   const KeyPoints k = key_points(c, g);
   const Eigen::Vector3f palm = k.palm.cast<float>();
-  if (map.state(palm) != State::Free) return KeyPointVerdict::PalmNotVisible;
+  if (map.state(palm) != State::Free && !(sight && seen_free(*sight, k.palm, sight_margin)))
+    return KeyPointVerdict::PalmNotVisible;
   // "at least at a distance 2r from the surface of the object": no mapped-cloud voxel within 2r.
   const double r = map.resolution();
   const Eigen::Vector3i pk = map.index_of(palm);
@@ -107,15 +122,18 @@ GraspImages grasp_images(const GraspCandidate& c, const OccupancyMap& map, const
 std::vector<GraspCandidate> filter_by_visibility(const std::vector<GraspCandidate>& in,
                                                  const OccupancyMap& map, const GripperGeometry& g,
                                                  const VisibilityParams& p, FilterReport* report,
-                                                 int threads) {
+                                                 int threads, const std::vector<Frame>* frames) {
   if (!(p.min_visibility >= 0 && p.min_visibility <= 1))
     throw Error("visibility: min_visibility must be in [0, 1]");
+  if (p.palm_line_of_sight && !frames)
+    throw Error("visibility: palm_line_of_sight needs the frames the map was built from");
+  const std::vector<Frame>* sight = p.palm_line_of_sight ? frames : nullptr;
   FilterReport rep;
   rep.input = static_cast<int>(in.size());
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<GraspCandidate> kp;
   for (const auto& c : in) {
-    switch (check_key_points(c, map, g)) {
+    switch (check_key_points(c, map, g, sight, p.sight_margin)) {
       case KeyPointVerdict::Pass:
         kp.push_back(c);
         break;

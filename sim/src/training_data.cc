@@ -28,7 +28,7 @@ struct Examples {
   std::vector<uint8_t> images;
   std::vector<int8_t> physics, geometric, cameras, background, on_background, outcome;
   std::vector<int16_t> target, closing_on_background;
-  std::vector<int8_t> approach_blocked, keypoints, reach_failure;
+  std::vector<int8_t> approach_blocked, keypoints, keypoints_sight, reach_failure;
   std::vector<float> closing_gap, visibility;
   std::vector<double> poses;
   std::vector<uint64_t> seeds;
@@ -69,6 +69,7 @@ void write_h5(const std::string& path, const Examples& e, const GraspImageParams
   put("closing_gap", H5T_NATIVE_FLOAT, {n}, e.closing_gap.data());
   put("closing_on_background", H5T_NATIVE_INT16, {n}, e.closing_on_background.data());
   put("keypoints", H5T_NATIVE_INT8, {n}, e.keypoints.data());
+  put("keypoints_sight", H5T_NATIVE_INT8, {n}, e.keypoints_sight.data());
   put("visibility", H5T_NATIVE_FLOAT, {n}, e.visibility.data());
   put("reach_failure", H5T_NATIVE_INT8, {n}, e.reach_failure.data());
   H5Fclose(f);
@@ -115,6 +116,7 @@ void append_h5(const std::string& path, Examples& e, const GraspImageParams& ip)
   get("closing_gap", H5T_NATIVE_FLOAT, e.closing_gap, 1);
   get("closing_on_background", H5T_NATIVE_INT16, e.closing_on_background, 1);
   get("keypoints", H5T_NATIVE_INT8, e.keypoints, 1);
+  get("keypoints_sight", H5T_NATIVE_INT8, e.keypoints_sight, 1);
   get("visibility", H5T_NATIVE_FLOAT, e.visibility, 1);
   get("reach_failure", H5T_NATIVE_INT8, e.reach_failure, 1);
   H5Fclose(f);
@@ -130,16 +132,11 @@ namespace {
 // kReachFailures' index; 0 = reachable.
 int8_t reach_failure(const GraspCandidate& c, const Kinematics& kin, const JointVector& current,
                      const DetectorParams& p) {
-  const GripperGeometry& g = p.perception.gripper;
-  for (double side : {-0.5, 0.5})
-    if ((c.T_world_hand * Eigen::Vector3d(g.depth, side * g.max_aperture, 0)).z() <
-        p.min_tip_height)
-      return 1;
-  const GraspReach r = reach_grasp(kin, c.T_world_hand, current, p.motion, p.joint_limit_margin);
-  if (r.grasp) return 0;
-  for (size_t i = 2; i < kReachFailures.size(); ++i)
-    if (r.failure == kReachFailures[i]) return static_cast<int8_t>(i);
-  throw Error("training data: unknown reach failure '" + r.failure + "'");
+  const Feasibility f = grasp_feasibility(c, kin, current, p);
+  if (f.ik) return 0;
+  for (size_t i = 1; i < kReachFailures.size(); ++i)
+    if (f.failure == kReachFailures[i]) return static_cast<int8_t>(i);
+  throw Error("training data: unknown reach failure '" + f.failure + "'");
 }
 
 int outcome_code(const std::string& o) {
@@ -244,6 +241,8 @@ void generate_rounds(const TrainingDataParams& p, int r0, int r1, Examples& ex, 
       // Step V's verdicts and step VII's feasibility, as the vcloud detector would test them
       // (recorded for every example: the filters' recall is measured on them).
       ex.keypoints.push_back(static_cast<int8_t>(check_key_points(c, *res.map, pp.gripper)));
+      ex.keypoints_sight.push_back(static_cast<int8_t>(
+          check_key_points(c, *res.map, pp.gripper, &obs.frames, VisibilityParams{}.sight_margin)));
       ex.visibility.push_back(static_cast<float>(
           grasp_images(c, *res.map, pp.gripper, pp.visibility.image_pixels).visibility()));
       ex.reach_failure.push_back(reach_failure(c, backend.kinematics(), backend.joints(), reach));

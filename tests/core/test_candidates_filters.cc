@@ -9,6 +9,7 @@
 #include "vgrasp/core/error.h"
 #include "vgrasp/core/grasp_image.h"
 #include "vgrasp/core/occupancy_map.h"
+#include "vgrasp/core/vcloud.h"
 #include "vgrasp/core/visibility_filter.h"
 
 using namespace vgrasp;
@@ -36,6 +37,19 @@ struct Scene {
 
 // A 4 x 4 x 6 cm box, narrow enough for the KG-2 across any pair of side faces.
 const Box kBox{{-0.02, -0.02, 0.0}, {0.02, 0.02, 0.06}};
+
+// The grasp image of `c` in a scene seen by both rig cameras, with its normals from step IV's
+// estimate.
+GraspImage rig_image(const std::vector<Box>& boxes, const GraspCandidate& c,
+                     const GraspImageParams& ip) {
+  Scene s(boxes, {synthetic::rig_camera(0), synthetic::rig_camera(1)});
+  CandidateParams cp;
+  cp.num_candidates = 50;
+  Rng rng(1);
+  std::vector<Eigen::Vector3f> normals;
+  generate_candidates(s.cloud, *s.map, s.views, s.g, cp, rng, nullptr, &normals);
+  return GraspImageMaker(s.cloud, normals, *s.map, s.g, ip).make(c);
+}
 
 }  // namespace
 
@@ -143,6 +157,50 @@ TEST(VisibilityFilter, AFingerInTheOccludedRegionIsRemoved) {
   EXPECT_EQ(rep.removed_palm_not_visible + rep.removed_palm_too_close + rep.removed_finger +
                 rep.removed_visibility + rep.output,
             2);
+}
+
+TEST(VisibilityFilter, ThePalmSeenByTheCameraPassesOnlyWithTheLineOfSightExtension) {
+  // The 4 x 4 x 12 cm box, one camera on the +x side. A top-down hand over the box's top face:
+  // its palm key point sits 2.8 cm behind the hand origin, 7.8 cm above the top (z = 0.198). By
+  // hand, the nearest surface point (a top corner, (0.02, 0.02, 0.12)) is 8.3 cm away, more than
+  // l = 7 cm, so no v-cloud point can cover it; the camera's ray to it runs above the box.
+  const Box tall{{-0.02, -0.02, 0.0}, {0.02, 0.02, 0.12}};
+  const Eigen::Isometry3d cam = synthetic::look_at({0.55, 0.0, 0.45}, {0, 0, 0.04});
+  Scene s({tall}, {cam});
+  const std::vector<Frame> frames{synthetic::render(cam, {tall}, true, 480, 360, 380.0)};
+  const GripperGeometry& g = s.g;
+  GraspCandidate top;
+  top.T_world_hand.linear().col(0) = Eigen::Vector3d(0, 0, -1);
+  top.T_world_hand.linear().col(1) = Eigen::Vector3d(0, 1, 0);
+  top.T_world_hand.linear().col(2) = Eigen::Vector3d(1, 0, 0);
+  top.T_world_hand.translation() = Eigen::Vector3d(0, 0, 0.12 + g.depth - 0.01);
+  const KeyPoints k = key_points(top, g);
+  ASSERT_NEAR(k.palm.z(), 0.198, 1e-9);
+  EXPECT_GT((k.palm - Eigen::Vector3d(0.02, 0.02, 0.12)).norm(), VCloudParams{}.l);
+  EXPECT_EQ(s.map->state(k.palm.cast<float>()), OccupancyMap::State::Unknown);
+  EXPECT_TRUE(seen_free(frames, k.palm, 0.01));
+  EXPECT_EQ(check_key_points(top, *s.map, g), KeyPointVerdict::PalmNotVisible);
+  // With the extension the palm passes and the finger test, unchanged, decides: the finger key
+  // points (y = +-4.85 cm, 2 cm above the top) lie off the planes of the top edges' disk
+  // patterns, which contain the camera rays, and 3.5 cm off the top face's short lines.
+  EXPECT_EQ(check_key_points(top, *s.map, g, &frames, 0.01), KeyPointVerdict::FingerNotVisible);
+  // Behind the box from the camera (the ray to (-0.1, 0, 0.03) crosses the box's +x face at
+  // z = 0.108 < 0.12) and outside the image: not seen.
+  EXPECT_FALSE(seen_free(frames, Eigen::Vector3d(-0.1, 0, 0.03), 0.01));
+  EXPECT_FALSE(seen_free(frames, Eigen::Vector3d(0, 2.0, 0.03), 0.01));
+  // A point on the top face itself is not in front of the measured depth by the margin.
+  EXPECT_FALSE(seen_free(frames, Eigen::Vector3d(0, 0, 0.12), 0.01));
+  // Through the filter: the palm test removes it under the paper's rule only; without the frames
+  // the extension is an error, not a silent fall-back.
+  VisibilityParams paper, sight;
+  sight.palm_line_of_sight = true;
+  FilterReport a, b;
+  filter_by_visibility({top}, *s.map, g, paper, &a);
+  filter_by_visibility({top}, *s.map, g, sight, &b, 1, &frames);
+  EXPECT_EQ(a.removed_palm_not_visible, 1);
+  EXPECT_EQ(b.removed_palm_not_visible, 0);
+  EXPECT_EQ(b.removed_finger, 1);
+  EXPECT_THROW(filter_by_visibility({top}, *s.map, g, sight), Error);
 }
 
 TEST(VisibilityFilter, GraspImagesShowTheObjectBetweenTheFingers) {
@@ -312,17 +370,7 @@ TEST(GraspImage, TheCorridorChannelsShowAnObstacleOnTheWayInAndAnEmptyClosingReg
     c.T_world_hand.translation() = at_box_top + Eigen::Vector3d(0, 0, g.depth - 0.03);
     return c;
   };
-  // The images of a scene seen by both rig cameras, with its normals from step IV's estimate.
-  auto image = [&](const std::vector<synthetic::Box>& boxes, const GraspCandidate& c,
-                   const GraspImageParams& ip) {
-    Scene s(boxes, {synthetic::rig_camera(0), synthetic::rig_camera(1)});
-    CandidateParams cp;
-    cp.num_candidates = 50;
-    Rng rng(1);
-    std::vector<Eigen::Vector3f> normals;
-    generate_candidates(s.cloud, *s.map, s.views, s.g, cp, rng, nullptr, &normals);
-    return GraspImageMaker(s.cloud, normals, *s.map, s.g, ip).make(c);
-  };
+  const auto image = rig_image;
   auto fill_in_rows = [](const GraspImage& im, int r0, int r1) {
     double sum = 0;
     for (int row = r0; row <= r1; ++row)
@@ -363,4 +411,56 @@ TEST(GraspImage, TheCorridorChannelsShowAnObstacleOnTheWayInAndAnEmptyClosingReg
   const GraspImage empty = image({kBox}, top_down({0.12, 0, 0.06}), p17);
   EXPECT_EQ(fill_in_rows(empty, 0, 59), 0.0);
   EXPECT_GT(fill_in_rows(clear, top_row, 59), 20.0);
+}
+
+// The point variant (channels 4) of the same hand-built scenes: the listed points are where the
+// geometry puts them in the corridor box's unit coordinates, computed here by hand.
+TEST(GraspImage, ThePointListShowsTheObstacleWhereTheGeometryPutsIt) {
+  GripperGeometry g;
+  GraspImageParams pp;
+  pp.channels = 4;
+  pp.pixels = kPointListSide;
+  const double x0 = g.palm_x() - pp.corridor, x1 = g.depth, width = g.outer_diameter();
+  auto unit_x = [&](double x) { return (x - x0) / (x1 - x0); };
+  GraspCandidate c;  // top down over the box, its top 3 cm behind the fingertips (hand x = 0.03)
+  c.T_world_hand.linear().col(0) = Eigen::Vector3d(0, 0, -1);
+  c.T_world_hand.linear().col(1) = Eigen::Vector3d(0, 1, 0);
+  c.T_world_hand.linear().col(2) = Eigen::Vector3d(-1, 0, 0);
+  c.T_world_hand.translation() = Eigen::Vector3d(0, 0, 0.06 + g.depth - 0.03);
+  auto list = [&](const std::vector<synthetic::Box>& boxes, const GraspCandidate& hand) {
+    return rig_image(boxes, hand, pp);
+  };
+  const int n = kPointListSide * kPointListSide;
+  auto point = [&](const GraspImage& im, int k, int ch) {
+    return im.data[static_cast<size_t>(ch) * n + k];
+  };
+  const GraspImage clear = list({kBox}, c);
+  ASSERT_EQ(clear.channels, 4);
+  ASSERT_EQ(clear.data.size(), static_cast<size_t>(4 * n));
+  // Unobstructed: every point is the box's (top face at hand x = 0.03, sides down to the tips;
+  // |y| <= 2 cm), within a voxel (3 mm) of it.
+  const double tol_x = 0.004 / (x1 - x0), tol_y = 0.004 / width;
+  for (int k = 0; k < n; ++k) {
+    EXPECT_GE(point(clear, k, 0), unit_x(0.03) - tol_x) << k;
+    EXPECT_LE(std::abs(point(clear, k, 1) - 0.5), 0.02 / width + tol_y) << k;
+    EXPECT_GT(point(clear, k, 3), 0.f);
+  }
+  // The slab 3 cm above the box top (its top face at z = 0.11: hand x = -0.02) puts points there,
+  // across the hand's path (y up to +-5 cm).
+  const synthetic::Box slab{{-0.02, -0.05, 0.09}, {0.02, 0.05, 0.11}};
+  const GraspImage blocked = list({kBox, slab}, c);
+  int on_slab = 0;
+  double widest = 0;
+  for (int k = 0; k < n; ++k)
+    if (std::abs(point(blocked, k, 0) - unit_x(-0.02)) < tol_x) {
+      ++on_slab;
+      widest = std::max(widest, std::abs(point(blocked, k, 1) - 0.5) * width);
+    }
+  EXPECT_GT(on_slab, n / 10);
+  EXPECT_GT(widest, 0.04);
+  // An empty box (the hand 12 cm beside the box): an all-zero list, fill 0.
+  GraspCandidate beside = c;
+  beside.T_world_hand.translation().x() = 0.12;
+  const GraspImage empty = list({kBox}, beside);
+  for (float v : empty.data) ASSERT_EQ(v, 0.f);
 }

@@ -76,17 +76,18 @@ TEST(Classifier, TheShippedModelLoadsForTheDescriptorAndScoresInRange) {
 // still the file's error.
 TEST(Classifier, TheChannelsAModelTakesAreReadFromIt) {
   const std::string path = std::string(VGRASP_SOURCE_DIR) + "/models/classifier/lenet_15ch.onnx";
-  EXPECT_EQ(classifier_channels(path, 60), 15);
+  EXPECT_EQ(classifier_input(path, 60).channels, 15);
+  EXPECT_EQ(classifier_input(path, 60).pixels, 60);
   // The shipped model takes the 17-channel images (grasp_image.h).
-  EXPECT_EQ(classifier_channels(
-                std::string(VGRASP_SOURCE_DIR) + "/models/classifier/lenet_17ch.onnx", 60),
+  EXPECT_EQ(classifier_input(std::string(VGRASP_SOURCE_DIR) + "/models/classifier/lenet_17ch.onnx")
+                .channels,
             17);
   try {
-    classifier_channels("/nonexistent/lenet.onnx", 60);
+    classifier_input("/nonexistent/lenet.onnx", 60);
     ADD_FAILURE() << "no error for a missing model";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("not found"), std::string::npos) << e.what();
   }
   // 30 x 30 images fit no LeNet trained on 60 x 60 (its first dense layer's size differs).
-  EXPECT_THROW(classifier_channels(path, 30), Error);
+  EXPECT_THROW(classifier_input(path, 30), Error);
 }

@@ -66,8 +66,8 @@ TEST(Experiment, SameSeedsAndConfigGiveTheSameTrialLogByteForByte) {
 }
 
 // The first round of the committed Table 2 (results/table2, `tools/table2.sh --diagnose`: --full
-// --clearance, evaluation seed 1000, steps, 1 camera, vcloud), run again: every record as
-// committed. The classifier's float scores (and eq. 2's values made from them) may differ in the
+// --clearance --palm-sight, evaluation seed 1000, steps, 1 camera, vcloud), run again: every record
+// as committed. The classifier's float scores (and eq. 2's values made from them) may differ in the
 // 7th digit between CPUs (measured: docs/issue14/measurements.md); everything else is compared
 // exactly.
 TEST(Experiment, TheCommittedTable2RoundIsReproduced) {
@@ -75,6 +75,7 @@ TEST(Experiment, TheCommittedTable2RoundIsReproduced) {
   ds.model_path = kRoot + "/models/classifier/lenet_17ch.onnx";
   ds.params.perception.candidates.approach_sweep = ds.params.motion.pregrasp;  // --clearance
   ds.params.perception.candidates.reject_background_closing = true;
+  ds.params.perception.visibility.palm_line_of_sight = true;  // --palm-sight
   sim::SimRoundOptions so;
   so.scenes_dir = kRoot + "/scenes";
   so.diagnose = true;  // tools/table2.sh --diagnose: the labels and carry records too

@@ -187,8 +187,9 @@ TEST(TrainingData, TheFastLabelDecidesAsTheFullOneOnAFixedSet) {
   std::filesystem::remove(full_path);
 }
 
-// The command line's image variant: --channels 17 writes 17-channel images; a count the image
-// maker does not make is one error naming the option and what it takes, and writes no file.
+// The command line's image variant: --channels 17 writes 17-channel images, --channels 4 the
+// 16 x 16 point lists; a count the image maker does not make is one error naming the option and
+// what it takes, and writes no file.
 TEST(TrainingData, TheCommandWritesTheImageVariantAskedForAndRefusesOthers) {
   const auto dir = vgrasp::test::temp_dir();
   const std::string out = (dir / "vgrasp_channels17.h5").string(),
@@ -204,10 +205,16 @@ TEST(TrainingData, TheCommandWritesTheImageVariantAskedForAndRefusesOthers) {
   ASSERT_GE(f, 0);
   EXPECT_EQ(dims_of(f, "images"), (std::vector<hsize_t>{2, 17, 60, 60}));
   H5Fclose(f);
+  ASSERT_EQ(std::system((base + "4 --out " + out + " > " + log + " 2>&1").c_str()), 0)
+      << vgrasp::test::read_text(log);
+  const hid_t g = H5Fopen(out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(g, 0);
+  EXPECT_EQ(dims_of(g, "images"), (std::vector<hsize_t>{2, 4, 16, 16}));
+  H5Fclose(g);
   EXPECT_NE(std::system((base + "16 --out " + bad + " > " + log + " 2>&1").c_str()), 0);
   const std::string msg = vgrasp::test::read_text(log);
   EXPECT_NE(msg.find("--channels"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("3, 15 or 17"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("3, 4, 15 or 17"), std::string::npos) << msg;
   EXPECT_FALSE(std::filesystem::exists(bad));
   std::filesystem::remove(out);
 }

@@ -141,6 +141,7 @@ sim::RunConfig run_config(const Options& o) {
     cand.approach_sweep = rc.motion.pregrasp;
     cand.reject_background_closing = true;
   }
+  if (o.flag("--palm-sight")) rc.detector.perception.visibility.palm_line_of_sight = true;
   if (const auto w = o.numbers("--weights")) {
     if (w->size() != 4)
       throw Error("--weights: expected four comma-separated numbers, got '" + *o.text("--weights") +
@@ -427,6 +428,9 @@ const Command& experiment_command() {
         "step IV also rejects hands whose approach from the pre-grasp pose (fingers, palm,\n"
         "wrist) would hit a mapped point, or whose pads would close on the background; samples\n"
         "off the background. Not the paper's method (core/hand_clearance.h); logged"},
+       {"--palm-sight", nullptr,
+        "step V's palm key point also passes where a camera saw past it (the v-cloud reaches\n"
+        "only l from the surfaces). Not the paper's method (core/visibility_filter.h); logged"},
        {"--backend", "B",
         "sim, or hardware: the real arm and cameras through ROS1 (hardware/README.md)"},
        {"--hardware-config", "F",

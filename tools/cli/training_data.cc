@@ -83,9 +83,10 @@ int run(const Options& o) {
   }
   p.image.dilate = o.flag("--dilate");
   if (const auto ch = o.integer("--channels", 3, 17)) {
-    if (*ch != 3 && *ch != 15 && *ch != 17)
-      throw Error("--channels: expected 3, 15 or 17, got " + std::to_string(*ch));
+    if (*ch != 3 && *ch != 4 && *ch != 15 && *ch != 17)
+      throw Error("--channels: expected 3, 4, 15 or 17, got " + std::to_string(*ch));
     p.image.channels = static_cast<int>(*ch);
+    if (*ch == 4) p.image.pixels = kPointListSide;  // the point list, not an image
   }
   p.image.corridor = p.physics_params.motion.pregrasp;
   const double carry =
@@ -156,8 +157,9 @@ const Command& training_data_command() {
        {"--skip-background", nullptr, "no samples on the empty field's surface"},
        {"--dilate", nullptr, "GPD-style image fill"},
        {"--channels", "C",
-        "grasp image channels: 15 (the paper's), 3, or 17 (15 + the approach corridor's fill and "
-        "unknown space; core/grasp_image.h) (default 15)"},
+        "grasp image channels: 15 (the paper's), 3, 17 (15 + the approach corridor's fill and "
+        "unknown space), or 4: the corridor's points as a 16 x 16 list (x, y, z, fill; for a "
+        "PointNet; core/grasp_image.h) (default 15)"},
        {"--clearance", nullptr,
         "step IV's approach and closing-region tests, as the experiment's --clearance"},
        {"--label-v4", nullptr,

@@ -39,9 +39,13 @@ class GraspClassifier {
   int channels_, pixels_;
 };
 
-// The grasp-image channels a model takes, of those GraspImageMaker makes (15, 17, 3; tried in
-// that order on one all-zero image each); throws naming the file when it takes none of them.
-int classifier_channels(const std::string& onnx_path, int pixels);
+// The input a model takes, of those GraspImageMaker makes: 15, 17 or 3 channels of `pixels`
+// (60: paper §2.4), or the point list (4 channels of kPointListSide); tried in that order on one
+// all-zero input each. Throws naming the file when it takes none of them.
+struct ClassifierInput {
+  int channels = 0, pixels = 0;
+};
+ClassifierInput classifier_input(const std::string& onnx_path, int pixels = 60);
 
 // The paper's mapping of the two logits to a score.
 inline float logits_to_score(float bad, float good) { return std::tanh(0.5f * (good - bad)); }

@@ -133,6 +133,17 @@ class Detector final : public GraspDetector {
   const GraspScorer& scorer_;
 };
 
+// Step VII's feasibility of one grasp, the test every detector applies: the fingertips at least
+// min_tip_height above the table, then reach_grasp() (grasp, approach and lift IK away from the
+// joint limits). `failure` names the first test that failed ("fingertips below the table" or
+// GraspReach::failure); empty when `ik` is set.
+struct Feasibility {
+  std::optional<GraspIk> ik;
+  std::string failure;
+};
+Feasibility grasp_feasibility(const GraspCandidate& c, const Kinematics& kin,
+                              const JointVector& current, const DetectorParams& p);
+
 // Step VII for grasps another method ranked (external and registered detectors): the first in
 // `ranked` whose fingertips stay above the table and whose grasp, approach and lift the arm
 // reaches away from its joint limits — the built-in detectors' test — with value = its score.

@@ -17,6 +17,16 @@
 //       is, and whatever stands in the corridor);
 //   16: unknown — the share of the column's map-resolution samples no camera saw.
 //
+// The point variant (channels 4, ours; PointNetGPD's input, Liang et al. 2019, with the corridor):
+// no projection at all but the mapped cloud's points inside the same corridor box (x from the
+// palm's pre-grasp start to the fingertips, y across the open hand, z through the wrist's height),
+// in the hand frame scaled to the box's unit cube, as a list of pixels x pixels points laid out
+// row-major on the image grid: channels 0-2 the point's x, y, z; channel 3 the box's fill
+// (points found / points listed, capped at 1; 0 for an empty box). More points than the list
+// holds are subsampled evenly in the order the point grid visits them; fewer are repeated
+// cyclically, so a network that pools over the list (1x1 convolutions, then a max over all pixels)
+// sees a set.
+//
 // Where we depart from GPD, and why:
 //  - normals are averaged per pixel (GPD blends them incrementally, so the last point dominates);
 //  - depth is the mean normalised coordinate along the projection axis, 1 = nearest the viewer;
@@ -39,9 +49,13 @@
 
 namespace vgrasp {
 
+// The point variant's list: kPointListSide^2 = 256 points (a PointNet on them costs about what
+// the LeNet costs on 60 x 60 images; models/classifier/README.md).
+inline constexpr int kPointListSide = 16;
+
 struct GraspImageParams {
   int pixels = 60;              // paper §2.4 / GPD: 60 × 60
-  int channels = 15;            // 15 (GPD's default), 3, or 17 (15 + the corridor, above)
+  int channels = 15;            // 15 (GPD's default), 3, 17 (15 + the corridor), 4 (points; above)
   double volume_height = 0.04;  // m along the hand axis (GPD image volume: |z| < 0.02)
   bool dilate = false;          // fill empty pixels from their 3 × 3 neighbours (see above)
   // The 17-channel corridor: m swept back from the palm (the pre-grasp distance, GraspMotion),
@@ -73,6 +87,7 @@ class GraspImageMaker {
 
  private:
   void corridor(const GraspCandidate& c, GraspImage& img) const;
+  GraspImage points(const GraspCandidate& c) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   GraspImageParams p_;

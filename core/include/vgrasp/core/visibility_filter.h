@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "vgrasp/core/candidates.h"
+#include "vgrasp/core/frame.h"
 #include "vgrasp/core/gripper.h"
 #include "vgrasp/core/occupancy_map.h"
 
@@ -19,9 +20,23 @@ struct VisibilityParams {
   double min_visibility = 0.9;  // paper §3.2: "a threshold (90% in our experiments)"
   int image_pixels = 60;        // paper §2.4: grasp images of 60 x 60 pixels, as GPD
   // image_pixels is the shipped classifier's input size, not a free parameter.
+  //
+  // Extension, off in the paper's method: the palm key point also counts as visible when a
+  // camera's depth image sees past it (it projects into the image and lies at least sight_margin
+  // in front of the measured depth). §3.1 removes a candidate whose palm point is not covered
+  // because it is "out of the sensing area" or "the direct-sight of the camera is blocked"; the
+  // v-cloud only reaches l = 7 cm from the surfaces, and the KG-2's palm sits 7.8 cm behind the
+  // sampled point, so the v-cloud test also removes palms the cameras saw plainly
+  // (bench/PERCEPTION.md, "The palm key point and the v-cloud's reach"). The 2r distance and the
+  // finger key points are unchanged.
+  bool palm_line_of_sight = false;
+  // m; ~2.7 sigma of the D435's axial noise at 1 m (sim/depth_noise.h: z^2 * 0.08 / (f * B)).
+  double sight_margin = 0.01;
   template <class S, class V>
   static void fields(S& s, V& v) {
     v.number("min_visibility", s.min_visibility, 0.0, 1.0, "V_g threshold, paper §3.2: 0.9");
+    v.flag("palm_line_of_sight", s.palm_line_of_sight, "extension: the palm seen by a camera");
+    v.number("sight_margin", s.sight_margin, 0.0, 0.1, "m, with palm_line_of_sight");
   }
 };
 
@@ -41,9 +56,17 @@ struct KeyPoints {
 };
 KeyPoints key_points(const GraspCandidate& c, const GripperGeometry& g);
 
+// Whether a camera saw past p_world: p projects inside some frame's image, in front of a valid
+// depth by more than `margin` (the ray from that camera to p met nothing it measured).
+bool seen_free(const std::vector<Frame>& frames, const Eigen::Vector3d& p_world, double margin);
+
 enum class KeyPointVerdict : uint8_t { Pass, PalmNotVisible, PalmTooClose, FingerNotVisible };
+// `sight`: the frames of VisibilityParams::palm_line_of_sight (nullptr: the paper's test, the palm
+// in the v-cloud only).
 KeyPointVerdict check_key_points(const GraspCandidate& c, const OccupancyMap& map,
-                                 const GripperGeometry& g);
+                                 const GripperGeometry& g,
+                                 const std::vector<Frame>* sight = nullptr,
+                                 double sight_margin = 0.01);
 
 GraspImages grasp_images(const GraspCandidate& c, const OccupancyMap& map, const GripperGeometry& g,
                          int pixels = 60);
@@ -56,10 +79,12 @@ struct FilterReport {
   double seconds_keypoints = 0, seconds_visibility = 0;
 };
 
-// Applies §3.1 then §3.2; survivors keep their V_g in `visibility`. Order is preserved.
+// Applies §3.1 then §3.2; survivors keep their V_g in `visibility`. Order is preserved. `frames`
+// (the map's) are needed only with p.palm_line_of_sight.
 std::vector<GraspCandidate> filter_by_visibility(const std::vector<GraspCandidate>& in,
                                                  const OccupancyMap& map, const GripperGeometry& g,
                                                  const VisibilityParams& p,
-                                                 FilterReport* report = nullptr, int threads = 2);
+                                                 FilterReport* report = nullptr, int threads = 2,
+                                                 const std::vector<Frame>* frames = nullptr);
 
 }  // namespace vgrasp

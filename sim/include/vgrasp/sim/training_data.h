@@ -78,10 +78,11 @@ struct TrainingDataStats {
 // at, grasp_target(); -1: none), physics_outcome int8 [n] (index in kPhysicsOutcomes; -1: not
 // computed), approach_blocked int8 [n], closing_gap float32 [n] (m), closing_on_background int16
 // [n] (hand_clearance.h, with the pre-grasp distance and the empty field)), keypoints int8 [n]
-// (step V's key-point verdict, KeyPointVerdict: 0 pass), visibility float32 [n] (V_g, paper §3.2),
-// reach_failure int8 [n] (step VII's feasibility from the arm's configuration at the
-// observation: index in kReachFailures, 0 = reachable)); written to PATH.tmp and
-// renamed. Deterministic per parameters.
+// (step V's key-point verdict, KeyPointVerdict: 0 pass), keypoints_sight int8 [n] (the same with
+// the palm's line-of-sight extension, VisibilityParams::palm_line_of_sight), visibility float32 [n]
+// (V_g, paper §3.2), reach_failure int8 [n] (step VII's feasibility from the arm's configuration at
+// the observation: index in kReachFailures, 0 = reachable)); written to PATH.tmp and renamed.
+// Deterministic per parameters.
 TrainingDataStats generate_training_data(const TrainingDataParams& p, const std::string& path);
 
 // The same work in pieces (issue 17: Slurm array tasks): rounds [first, last) each written to
