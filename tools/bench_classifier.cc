@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   }
   std::printf("vgrasp classifier benchmark: steps seed 200, %zu candidates, %d repetitions\n",
               res.candidates.size(), reps);
-  std::printf("models %s and lenet_17ch.onnx\n\n", model.c_str());
+  std::printf("models %s, lenet_17ch.onnx and pointnet_4ch.onnx\n\n", model.c_str());
 
   const GraspImageMaker maker(res.mapped_cloud, res.normals, *res.map, pp.gripper, {});
   std::vector<GraspImage> images;
@@ -82,6 +82,39 @@ int main(int argc, char** argv) {
       }
       std::printf(
           "lenet_17ch.onnx, %d thread(s), 400 images in chunks of 32: %.1f ms, %.0f images/s\n",
+          threads, median(t), 400000.0 / median(t));
+    }
+  }
+  {
+    // The point lists (channels 4) and the PointNet on them, on the same candidates.
+    GraspImageParams pp4;
+    pp4.channels = 4;
+    pp4.pixels = kPointListSide;
+    const GraspImageMaker maker4(res.mapped_cloud, res.normals, *res.map, pp.gripper, pp4);
+    std::vector<double> t4;
+    for (int r = 0; r < reps; ++r) {
+      const auto a = clk::now();
+      for (const auto& c : res.candidates) maker4.make(c);
+      t4.push_back(ms_since(a));
+    }
+    const double ms4 = median(t4) / static_cast<double>(res.candidates.size());
+    std::printf("\npoint lists (4 x 16 x 16), 1 thread: %.3f ms each, %.0f lists/s\n", ms4,
+                1000.0 / ms4);
+    std::vector<GraspImage> b;
+    for (size_t i = 0; i < 400; ++i)
+      b.push_back(maker4.make(res.candidates[i % res.candidates.size()]));
+    for (int threads : {1, 2}) {
+      const GraspClassifier net(root + "/models/classifier/pointnet_4ch.onnx", 4, kPointListSide,
+                                threads);
+      net.score(b, 32);  // warm-up
+      std::vector<double> t;
+      for (int r = 0; r < reps; ++r) {
+        const auto a = clk::now();
+        net.score(b, 32);
+        t.push_back(ms_since(a));
+      }
+      std::printf(
+          "pointnet_4ch.onnx, %d thread(s), 400 lists in chunks of 32: %.1f ms, %.0f lists/s\n",
           threads, median(t), 400000.0 / median(t));
     }
     std::printf("\nlenet_15ch.onnx (the paper's input):\n");

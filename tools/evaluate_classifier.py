@@ -24,7 +24,42 @@ from train_classifier import make_net, metrics  # noqa: E402
 BACKGROUNDS = {0: "steps", 1: "pillars", 2: "table top"}  # SceneConfig::Background::Type
 
 
+class FusedPointNet(torch.nn.Module):
+    """train_classifier.PointNet as its ONNX export holds it: each batch norm folded into its 1x1
+    convolution (torch's export does so in eval mode)."""
+
+    def __init__(self, channels, pixels):
+        super().__init__()
+        nn = torch.nn
+        self.features = nn.Sequential(
+            nn.Conv2d(channels, 64, 1), nn.ReLU(), nn.Conv2d(64, 64, 1), nn.ReLU(),
+            nn.Conv2d(64, 128, 1), nn.ReLU(), nn.MaxPool2d(pixels))
+        self.classifier = nn.Sequential(
+            nn.Flatten(), nn.Linear(128, 64), nn.ReLU(), nn.Linear(64, 2))
+
+    def forward(self, x):
+        return self.classifier(self.features(2 * x - 1))
+
+
+def load_pointnet(path, channels, pixels):
+    """The weights in the order the graph's nodes use them (several biases share a shape)."""
+    model = onnx.load(path)
+    init = {t.name: numpy_helper.to_array(t) for t in model.graph.initializer}
+    ordered = [init[i] for n in model.graph.node for i in n.input if i in init]
+    net = FusedPointNet(channels, pixels)
+    params = list(net.parameters())
+    if len(ordered) != len(params) or any(tuple(w.shape) != tuple(p.shape) for w, p in zip(ordered, params)):
+        sys.exit(f"evaluate_classifier: {path}: not the PointNet of tools/train_classifier.py")
+    with torch.no_grad():
+        for p, w in zip(params, ordered):
+            p.copy_(torch.from_numpy(w.copy()))
+    net.eval()
+    return net
+
+
 def load_onnx(path, channels, pixels):
+    if channels == 4:
+        return load_pointnet(path, channels, pixels)
     model = onnx.load(path)
     weights = [numpy_helper.to_array(t) for t in model.graph.initializer]
     net = make_net(channels, pixels)

@@ -87,20 +87,22 @@ def dilate_fill(x):
 class PointNet(nn.Module):
     """A PointNet (Qi et al. 2017) on the point lists of `vgrasp training-data --channels 4`, as
     PointNetGPD (Liang et al. 2019) classifies the points in the hand frame: a shared per-point
-    MLP as 1x1 convolutions over the list's [4, side, side] grid (x, y, z, fill), a max over all
-    points (the set's order does not matter), then two dense layers. Plain ReLUs, no batch norm,
-    so that OpenCV's dnn runs the exported graph as it is."""
+    MLP as 1x1 convolutions with batch norm over the list's [4, side, side] grid (x, y, z, fill),
+    a max over all points (the set's order does not matter), then two dense layers. The unit-cube
+    coordinates are centred first (2u - 1): on the raw [0, 1] inputs the same net stayed at chance
+    for 30 epochs (models/classifier/runs/train_points.log records the run that learned)."""
 
     def __init__(self, channels: int, pixels: int):
         super().__init__()
-        self.features = nn.Sequential(
-            nn.Conv2d(channels, 64, 1), nn.ReLU(), nn.Conv2d(64, 64, 1), nn.ReLU(),
-            nn.Conv2d(64, 128, 1), nn.ReLU(), nn.MaxPool2d(pixels))
+        layers = []
+        for a, b in ((channels, 64), (64, 64), (64, 128)):
+            layers += [nn.Conv2d(a, b, 1), nn.BatchNorm2d(b), nn.ReLU()]
+        self.features = nn.Sequential(*layers, nn.MaxPool2d(pixels))
         self.classifier = nn.Sequential(
             nn.Flatten(), nn.Linear(128, 64), nn.ReLU(), nn.Dropout(0.3), nn.Linear(64, 2))
 
     def forward(self, x):
-        return self.classifier(self.features(x))
+        return self.classifier(self.features(2 * x - 1))
 
 
 def make_net(channels: int, pixels: int):

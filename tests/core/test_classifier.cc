@@ -72,8 +72,8 @@ TEST(Classifier, TheShippedModelLoadsForTheDescriptorAndScoresInRange) {
 }
 
 // The experiment runs whichever model it is given: the channels come from the model, so the
-// paper's 15-channel LeNet reads as 15, the shipped one as 17, and a file that is no model is
-// still the file's error.
+// paper's 15-channel LeNet reads as 15, the shipped one as 17, the PointNet as point lists, and a
+// file that is no model is still the file's error.
 TEST(Classifier, TheChannelsAModelTakesAreReadFromIt) {
   const std::string path = std::string(VGRASP_SOURCE_DIR) + "/models/classifier/lenet_15ch.onnx";
   EXPECT_EQ(classifier_input(path, 60).channels, 15);
@@ -82,6 +82,11 @@ TEST(Classifier, TheChannelsAModelTakesAreReadFromIt) {
   EXPECT_EQ(classifier_input(std::string(VGRASP_SOURCE_DIR) + "/models/classifier/lenet_17ch.onnx")
                 .channels,
             17);
+  // The PointNet takes the point lists: 4 channels of kPointListSide.
+  const ClassifierInput points =
+      classifier_input(std::string(VGRASP_SOURCE_DIR) + "/models/classifier/pointnet_4ch.onnx");
+  EXPECT_EQ(points.channels, 4);
+  EXPECT_EQ(points.pixels, kPointListSide);
   try {
     classifier_input("/nonexistent/lenet.onnx", 60);
     ADD_FAILURE() << "no error for a missing model";
