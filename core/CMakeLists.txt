@@ -14,6 +14,7 @@ add_library(vgrasp_core
   src/perception.cc
   src/grasp_image.cc
   src/classifier.cc
+  src/onednn_net.cc
   src/grasp_scorer.cc
   src/kinematics.cc
   src/grasp_motion.cc
@@ -23,6 +24,7 @@ add_library(vgrasp_core
   src/detector.cc
   src/background.cc
 )
+find_package(dnnl CONFIG REQUIRED)
 target_include_directories(vgrasp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vgrasp_core PUBLIC vgrasp_base Eigen3::Eigen Threads::Threads PRIVATE octomap octomath nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn)
+target_link_libraries(vgrasp_core PUBLIC vgrasp_base Eigen3::Eigen Threads::Threads PRIVATE octomap octomath nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn DNNL::dnnl gomp)
 

@@ -3,6 +3,7 @@
 // ONNX LeNet through OpenCV dnn) for batches the size the paper's method feeds (~130 survivors) and
 // the reference feeds (~400), with 1 and 2 threads. Medians over repetitions.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -33,24 +34,43 @@ double input_ms(const GraspImageMaker& maker, const std::vector<GraspCandidate>&
   return median(t) / static_cast<double>(cands.size());
 }
 
-// The model on the reference's batch (400 inputs) in chunks of 32, on 1 and 2 threads.
+// The model on the reference's batch (400 inputs) in chunks of 32, on 1 and 2 threads, with each
+// runtime that runs it (classifier.h); the largest score difference between the runtimes.
 void time_model(const std::string& file, const char* name, int channels, int pixels,
                 const GraspImageMaker& maker, const std::vector<GraspCandidate>& cands, int reps,
                 const char* unit) {
   std::vector<GraspImage> b;
   for (size_t i = 0; i < 400; ++i) b.push_back(maker.make(cands[i % cands.size()]));
-  for (int threads : {1, 2}) {
-    const GraspClassifier clf(file, channels, pixels, threads);
-    clf.score(b, 32);  // warm-up
-    std::vector<double> t;
-    for (int r = 0; r < reps; ++r) {
-      const auto a = clk::now();
-      clf.score(b, 32);
-      t.push_back(ms_since(a));
+  std::vector<float> reference;
+  for (ClassifierRuntime rt : {ClassifierRuntime::OpenCv, ClassifierRuntime::Auto})
+    for (int threads : {1, 2}) {
+      const GraspClassifier clf(file, channels, pixels, threads, rt);
+      if (rt == ClassifierRuntime::Auto && clf.runtime() == ClassifierRuntime::OpenCv) {
+        std::printf("%s: no oneDNN (%s)\n", name, clf.why_not_onednn().c_str());
+        break;
+      }
+      const std::vector<float> s = clf.score(b, 32);  // warm-up
+      std::vector<double> t;
+      for (int r = 0; r < reps; ++r) {
+        const auto a = clk::now();
+        clf.score(b, 32);
+        t.push_back(ms_since(a));
+      }
+      const char* rn = classifier_runtime_name(clf.runtime());
+      std::printf(
+          "%s on %s, %d thread(s), 400 %s in chunks of 32: %.1f ms, %.0f %s/s, %.3f ms each\n",
+          name, rn, threads, unit, median(t), 400000.0 / median(t), unit, median(t) / 400);
+      if (reference.empty()) reference = s;
+      float worst = 0;
+      int sign_changes = 0;
+      for (size_t i = 0; i < s.size(); ++i) {
+        worst = std::max(worst, std::abs(s[i] - reference[i]));
+        sign_changes += (s[i] > 0) != (reference[i] > 0);
+      }
+      std::printf(
+          "  largest score difference to OpenCV on 1 thread: %.3g, sign changes %d of %zu\n",
+          static_cast<double>(worst), sign_changes, s.size());
     }
-    std::printf("%s, %d thread(s), 400 %s in chunks of 32: %.1f ms, %.0f %s/s\n", name, threads,
-                unit, median(t), 400000.0 / median(t), unit);
-  }
 }
 
 // The paper's 15-channel LeNet over batch sizes (the method's ~130, the reference's ~400) and

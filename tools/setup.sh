@@ -21,6 +21,8 @@ MAIN=(
   libyaml-cpp-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libhdf5-dev
   # motion planning (the fallback when a straight joint-space path collides)
   libompl-dev
+  # the classifier's runtime (oneDNN, Intel's deep-learning primitives; step VI)
+  libdnnl-dev
   # result figures, and the detection pages (--html): three.js from Debian
   python3-matplotlib libjs-three
 )

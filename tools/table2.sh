@@ -14,4 +14,6 @@ out=${OUT:-results/table2}
 start=$(date +%s)
 ./build/release/tools/vgrasp experiment --full --clearance --palm-sight --jobs 2 --out "$out" "$@"
 /usr/bin/python3 tools/plot_results.py "$out"
-echo "wall time: $(( $(date +%s) - start )) s"
+wall=$(( $(date +%s) - start ))
+/usr/bin/python3 tools/time_split.py "$out" "$wall" 2
+echo "wall time: $wall s"

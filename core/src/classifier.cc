@@ -4,17 +4,92 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/dnn.hpp>
 
+#include <cstdio>
 #include <filesystem>
 
+#include "onednn_net.h"
+#include "vgrasp/base/enum_names.h"
 #include "vgrasp/base/error.h"
+#include "vgrasp/base/random.h"
 
 namespace vgrasp {
 
+namespace {
+constexpr EnumName<ClassifierRuntime> kRuntimeNames[] = {{ClassifierRuntime::Auto, "auto"},
+                                                         {ClassifierRuntime::OneDnn, "onednn"},
+                                                         {ClassifierRuntime::OpenCv, "opencv"}};
+}  // namespace
+
+ClassifierRuntime classifier_runtime_from_name(const std::string& n) {
+  if (const auto r = enum_from_name(n, kRuntimeNames)) return *r;
+  throw Error("classifier runtime: unknown name '" + n + "' (expected " +
+              enum_names(kRuntimeNames) + ")");
+}
+
+const char* classifier_runtime_name(ClassifierRuntime r) { return enum_name(r, kRuntimeNames); }
+
+namespace {
+// A probe batch like grasp images: a fifth of the pixels set, values in [0, 1], fixed seed.
+std::vector<float> probe_images(int n, size_t per) {
+  Rng rng(20261222, 1);
+  std::vector<float> v(static_cast<size_t>(n) * per, 0.f);
+  for (float& x : v)
+    if (rng.uniform() < 0.2) x = static_cast<float>(rng.uniform());
+  return v;
+}
+
+}  // namespace
+
 struct GraspClassifier::Impl {
   mutable cv::dnn::Net net;  // forward() is not const in OpenCV
+  std::unique_ptr<OnednnNet> fast;
+  std::string why_not;
+  int threads = 1;
+
+  // OpenCV's logits of n images.
+  cv::Mat opencv_logits(const float* images, int n, int channels, int pixels) const {
+    const int shape[4] = {n, channels, pixels, pixels};
+    const cv::Mat blob(4, shape, CV_32F, const_cast<float*>(images));
+    net.setInput(blob);
+    return net.forward().clone();
+  }
+
+  // oneDNN for the model when it runs it and agrees with OpenCV on a probe batch of the scorer's
+  // chunk size (32, the size score() then runs), else why not; the kernels are made here, not in
+  // the first detection.
+  void choose_runtime(int channels, int pixels) {
+    fast = OnednnNet::from(net, channels, pixels, why_not);
+    if (!fast) {
+      why_not = "the model holds " + why_not;
+      return;
+    }
+    constexpr int kProbe = 32;
+    const size_t per = static_cast<size_t>(channels) * pixels * pixels;
+    const std::vector<float> probe = probe_images(kProbe, per);
+    const cv::Mat ref = opencv_logits(probe.data(), kProbe, channels, pixels);
+    const int outs = fast->outputs();
+    float worst = 0;
+    const bool sizes_ok = ref.total() == static_cast<size_t>(kProbe) * outs;
+    std::vector<float> got(static_cast<size_t>(kProbe) * outs);
+    if (sizes_ok) {
+      fast->forward(probe.data(), kProbe, got.data(), threads);
+      const float* r = ref.ptr<float>();
+      for (size_t i = 0; i < got.size(); ++i)
+        worst = std::max(worst, std::abs(got[i] - r[i]) / std::max(1.f, std::abs(r[i])));
+    }
+    if (!sizes_ok || !(worst <= kRuntimeTolerance)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "oneDNN's logits differ from OpenCV's by %.3g (tolerance %.3g)",
+                    static_cast<double>(worst), static_cast<double>(kRuntimeTolerance));
+      why_not = buf;
+      fast.reset();
+    }
+  }
 };
 
-GraspClassifier::GraspClassifier(const std::string& path, int channels, int pixels, int threads)
+GraspClassifier::GraspClassifier(const std::string& path, int channels, int pixels, int threads,
+                                 ClassifierRuntime runtime)
     : impl_(std::make_unique<Impl>()), path_(path), channels_(channels), pixels_(pixels) {
   if (!std::filesystem::exists(path))
     throw Error(path + ": classifier model not found (expected an ONNX file)");
@@ -42,9 +117,23 @@ GraspClassifier::GraspClassifier(const std::string& path, int channels, int pixe
   if (out.total() != 2)
     throw Error(path + ": model output has " + std::to_string(out.total()) +
                 " values per image (expected 2 logits)");
+  impl_->threads = std::max(1, threads);
+  if (runtime == ClassifierRuntime::OpenCv) {
+    impl_->why_not = "OpenCV asked for";
+    return;
+  }
+  impl_->choose_runtime(channels, pixels);
+  if (runtime == ClassifierRuntime::OneDnn && !impl_->fast)
+    throw Error(path + ": oneDNN cannot run this model: " + impl_->why_not);
 }
 
 GraspClassifier::~GraspClassifier() = default;
+
+ClassifierRuntime GraspClassifier::runtime() const {
+  return impl_->fast ? ClassifierRuntime::OneDnn : ClassifierRuntime::OpenCv;
+}
+
+const std::string& GraspClassifier::why_not_onednn() const { return impl_->why_not; }
 
 ClassifierInput classifier_input(const std::string& path, int pixels) {
   std::string why;
@@ -57,7 +146,7 @@ ClassifierInput classifier_input(const std::string& path, int pixels) {
   const ClassifierInput tries[] = {{15, pixels}, {17, pixels}, {3, pixels}, {4, kPointListSide}};
   for (const ClassifierInput& t : tries) {
     try {
-      GraspClassifier probe(path, t.channels, t.pixels, 1);
+      GraspClassifier probe(path, t.channels, t.pixels, 1, ClassifierRuntime::OpenCv);
       return t;
     } catch (const Error& e) {
       why = e.what();
@@ -75,12 +164,17 @@ std::vector<float> GraspClassifier::score(const std::vector<GraspImage>& images,
   std::vector<float> scores;
   scores.reserve(images.size());
   const size_t per = static_cast<size_t>(channels_) * pixels_ * pixels_;
-  for (size_t start = 0; start < images.size(); start += static_cast<size_t>(batch)) {
-    const int n = static_cast<int>(std::min(images.size() - start, static_cast<size_t>(batch)));
-    const int shape[4] = {n, channels_, pixels_, pixels_};
-    cv::Mat blob(4, shape, CV_32F);
-    float* dst = blob.ptr<float>();
-    for (int i = 0; i < n; ++i) {
+  // oneDNN runs every chunk at the full batch, the last one padded with blank images: its kernels
+  // are compiled per batch size and its rounding differs between sizes, and so a candidate's
+  // score is the same whatever its neighbours and their number (OpenCV's is too).
+  const size_t rows = impl_->fast ? static_cast<size_t>(batch)
+                                  : std::min<size_t>(images.size(), static_cast<size_t>(batch));
+  std::vector<float> blob(per * rows, 0.f);
+  std::vector<float> logits(2 * static_cast<size_t>(batch));
+  for (size_t start = 0, n = 0; start < images.size(); start += n) {
+    n = std::min(images.size() - start, static_cast<size_t>(batch));
+    float* dst = blob.data();
+    for (size_t i = 0; i < n; ++i) {
       const GraspImage& im = images[start + i];
       if (im.channels != channels_ || im.pixels != pixels_)
         throw Error(path_ + ": grasp image of " + std::to_string(im.channels) + " x " +
@@ -88,10 +182,16 @@ std::vector<float> GraspClassifier::score(const std::vector<GraspImage>& images,
                     std::to_string(channels_) + " x " + std::to_string(pixels_));
       std::copy(im.data.begin(), im.data.end(), dst + i * per);
     }
-    impl_->net.setInput(blob);
-    const cv::Mat out = impl_->net.forward();
-    const float* o = out.ptr<float>();
-    for (int i = 0; i < n; ++i) scores.push_back(logits_to_score(o[2 * i], o[2 * i + 1]));
+    const float* o = logits.data();
+    cv::Mat out;
+    if (impl_->fast) {
+      std::fill(blob.begin() + static_cast<std::ptrdiff_t>(n * per), blob.end(), 0.f);
+      impl_->fast->forward(blob.data(), batch, logits.data(), impl_->threads);
+    } else {
+      out = impl_->opencv_logits(blob.data(), static_cast<int>(n), channels_, pixels_);
+      o = out.ptr<float>();
+    }
+    for (size_t i = 0; i < n; ++i) scores.push_back(logits_to_score(o[2 * i], o[2 * i + 1]));
   }
   return scores;
 }

@@ -8,12 +8,20 @@ namespace {
 double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
 }  // namespace
 
+bool ReachBound::may_reach(const Eigen::Isometry3d& T_world_hand) const {
+  const Eigen::Vector3d v = T_world_hand * wrist_in_hand - axis_point;
+  const double h = v.dot(axis), rho = (v - h * axis).norm();
+  return std::hypot(rho - circle_radius, h - circle_height) <= max_distance;
+}
+
 std::optional<GraspIk> solve_grasp_ik(const Kinematics& k, const Eigen::Isometry3d& T_world_hand,
                                       const JointVector& current) {
   std::optional<GraspIk> best;
   Eigen::Isometry3d T = T_world_hand;
+  const ReachBound* bound = k.reach_bound();
   for (int flip = 0; flip < 2; ++flip) {
     if (flip) T.linear() = T_world_hand.linear() * Eigen::Vector3d(1, -1, -1).asDiagonal();
+    if (bound && !bound->may_reach(T)) continue;
     const auto q = k.inverse(T, current);
     if (q && (!best || joint_distance(*q, current) < joint_distance(best->q, current)))
       best = GraspIk{*q, T};
@@ -26,9 +34,16 @@ std::optional<std::vector<JointVector>> line_ik(const Kinematics& k,
                                                 const Eigen::Vector3d& shift, JointVector q,
                                                 int steps, double max_jump) {
   std::vector<JointVector> out;
-  for (int i = 1; i <= steps; ++i) {
+  auto step_pose = [&](int i) {
     Eigen::Isometry3d T = T_start;
     T.translation() += shift * (static_cast<double>(i) / steps);
+    return T;
+  };
+  if (const ReachBound* bound = k.reach_bound())
+    for (int i = 1; i <= steps; ++i)
+      if (!bound->may_reach(step_pose(i))) return std::nullopt;
+  for (int i = 1; i <= steps; ++i) {
+    const Eigen::Isometry3d T = step_pose(i);
     const auto s = k.inverse(T, q);
     if (!s || joint_distance(*s, q) > max_jump) return std::nullopt;
     q = *s;

@@ -96,3 +96,31 @@ TEST(Classifier, TheChannelsAModelTakesAreReadFromIt) {
   // 30 x 30 images fit no LeNet trained on 60 x 60 (its first dense layer's size differs).
   EXPECT_THROW(classifier_input(path, 30), Error);
 }
+
+// The runtime: the LeNet runs on oneDNN by default; a model oneDNN cannot run (the PointNet's
+// input scaling is an elementwise Power layer) runs on OpenCV, or is an error naming the file when
+// oneDNN is asked for; an unknown runtime name is an error listing the names.
+TEST(Classifier, EachModelRunsOnTheRuntimeThatCanRunItAndSaysWhy) {
+  const std::string dir = std::string(VGRASP_SOURCE_DIR) + "/models/classifier/";
+  const GraspClassifier lenet(dir + "lenet_17ch.onnx", 17, 60, 1);
+  EXPECT_EQ(lenet.runtime(), ClassifierRuntime::OneDnn) << lenet.why_not_onednn();
+  const GraspClassifier points(dir + "pointnet_4ch.onnx", 4, kPointListSide, 1);
+  EXPECT_EQ(points.runtime(), ClassifierRuntime::OpenCv);
+  EXPECT_NE(points.why_not_onednn().find("Power"), std::string::npos) << points.why_not_onednn();
+  try {
+    GraspClassifier forced(dir + "pointnet_4ch.onnx", 4, kPointListSide, 1,
+                           ClassifierRuntime::OneDnn);
+    ADD_FAILURE() << "oneDNN accepted a model it cannot run";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("pointnet_4ch.onnx"), std::string::npos) << m;
+    EXPECT_NE(m.find("oneDNN"), std::string::npos) << m;
+  }
+  EXPECT_EQ(classifier_runtime_from_name("opencv"), ClassifierRuntime::OpenCv);
+  try {
+    classifier_runtime_from_name("cuda");
+    ADD_FAILURE() << "an unknown runtime name was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("onednn"), std::string::npos) << e.what();
+  }
+}

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "vgrasp/base/random.h"
 #include "vgrasp/core/kinematics.h"
@@ -172,4 +173,60 @@ TEST(CostTerms, DirectionalManipulabilityAndArmConfigFollowTheirDefinitions) {
   EXPECT_DOUBLE_EQ(arm_config_similarity(u, x), 1.0 - 0.75 / M_PI);
   x[0] = 2 * M_PI - 0.1;  // wraps: 0.1 away, not 6.18
   EXPECT_NEAR(arm_config_similarity(u, x), 1.0 - 0.35 / M_PI, 1e-12);
+}
+
+// The reach bound (core/kinematics.h) is a necessary condition: no configuration within the
+// joint limits puts the hand where it says no; and over a box larger than the arm's reach, every
+// pose the full IK solves passes it, while it turns away a share of those the IK cannot solve
+// (else it would save nothing).
+TEST(ArmKinematics, TheReachBoundNeverRejectsAPoseTheIkReaches) {
+  World w = empty_world();
+  const ArmKinematics fast(w, GripperGeometry{});
+  IkParams full_p;
+  full_p.reach_bound = false;
+  const ArmKinematics full(w, GripperGeometry{}, full_p);
+  ASSERT_NE(fast.reach_bound(), nullptr);
+  ASSERT_EQ(full.reach_bound(), nullptr);
+  const ReachBound& b = *fast.reach_bound();
+  // Every configuration: 20,000 drawn within the limits (continuous joints over a full turn).
+  Rng r(21, 1);
+  double closest = 1e9;  // the smallest margin seen: the bound should be nearly attained
+  for (int i = 0; i < 20000; ++i) {
+    JointVector q;
+    for (int j = 0; j < 6; ++j) {
+      const double lo = std::isfinite(fast.lower()[j]) ? fast.lower()[j] : -M_PI;
+      const double hi = std::isfinite(fast.upper()[j]) ? fast.upper()[j] : M_PI;
+      q[j] = lo + (hi - lo) * r.uniform();
+    }
+    const Eigen::Isometry3d T = fast.forward(q);
+    ASSERT_TRUE(b.may_reach(T)) << "configuration " << i << " is reachable by construction";
+    const Eigen::Vector3d v = T * b.wrist_in_hand - b.axis_point;
+    const double h = v.dot(b.axis), rho = (v - h * b.axis).norm();
+    closest =
+        std::min(closest, b.max_distance - std::hypot(rho - b.circle_radius, h - b.circle_height));
+  }
+  EXPECT_LT(closest, 0.03) << "the arm never comes within 3 cm of its bound: the bound is loose";
+  // Random poses in a box 1.4 m wide and 0.8 m high about the base, any orientation.
+  int solved = 0, rejected = 0, unsolved = 0;
+  const JointVector park = arm_joints(w);
+  for (int i = 0; i < 2000; ++i) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::Quaterniond(r.normal(), r.normal(), r.normal(), r.normal())
+                     .normalized()
+                     .toRotationMatrix();
+    T.translation() = b.axis_point + Eigen::Vector3d(1.4 * (r.uniform() - 0.5),
+                                                     1.4 * (r.uniform() - 0.5), 0.8 * r.uniform());
+    const bool pass = b.may_reach(T);
+    if (full.inverse(T, park)) {
+      ++solved;
+      EXPECT_TRUE(pass) << "pose " << i << " has IK but the bound rejects it";
+    } else {
+      ++unsolved;
+      rejected += !pass;
+    }
+  }
+  std::printf("reach bound: %d poses with IK (all passed), %d without: %d of them rejected\n",
+              solved, unsolved, rejected);
+  EXPECT_GE(solved, 100);
+  EXPECT_GE(rejected, unsolved / 4);
 }

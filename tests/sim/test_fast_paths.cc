@@ -1,14 +1,18 @@
 // The fast paths choose the same grasp as the plain ones. Plain = the paper's order
-// (step VI on every survivor, then step VII) with forward kinematics through mj_kinematics on the
-// whole world; fast = the defaults (feasibility before the classifier, the arm chain alone, step
-// VII on two threads, the map's fast insertion). Same frames, same seed, the shipped classifier,
-// one round per background and camera count.
+// (step VI on every survivor, then step VII) with the network on OpenCV's dnn and forward
+// kinematics through mj_kinematics on the whole world, every pose through the multi-start IK;
+// fast = the defaults (feasibility before the classifier, the network on oneDNN, the reach bound
+// before the IK, the arm chain alone, step VII on two threads, the map's fast insertion). Same
+// frames, same seed, the shipped classifier, one round per background and camera count.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "vgrasp/core/classifier.h"
 #include "vgrasp/core/detector.h"
+#include "vgrasp/core/grasp_scorer.h"
+#include "vgrasp/core/perception.h"
 #include "vgrasp/sim/egl_context.h"
 #include "vgrasp/sim/grasp_execution.h"
 #include "vgrasp/sim/observed_round.h"
@@ -22,12 +26,18 @@ using namespace vgrasp::world_model;
 
 TEST(FastPaths, ChooseTheSameGraspAsThePaperOrderWithMujocoKinematics) {
   const std::string root = VGRASP_SOURCE_DIR;
-  const GraspClassifier clf(root + "/models/classifier/lenet_15ch.onnx", 15, 60, 2);
+  const std::string model = root + "/models/classifier/lenet_17ch.onnx";
+  const GraspClassifier fast_clf(model, 17, 60, 2),
+      plain_clf(model, 17, 60, 2, ClassifierRuntime::OpenCv);
+  ASSERT_EQ(fast_clf.runtime(), ClassifierRuntime::OneDnn) << fast_clf.why_not_onednn();
+  ASSERT_EQ(plain_clf.runtime(), ClassifierRuntime::OpenCv);
   DetectorParams fast_p, plain_p;
   plain_p.reachability_first = false;
-  const ClassifierScorer scorer(clf, fast_p.perception.gripper);
+  const ClassifierScorer scorer(fast_clf, fast_p.perception.gripper),
+      plain_scorer(plain_clf, fast_p.perception.gripper);
   IkParams model_ik;
   model_ik.model_kinematics = true;
+  model_ik.reach_bound = false;
   EglContext egl;
   int compared = 0, chosen = 0;
   for (const char* scene : {"steps", "pillars", "tabletop"})
@@ -38,9 +48,11 @@ TEST(FastPaths, ChooseTheSameGraspAsThePaperOrderWithMujocoKinematics) {
       const auto& obs = round.obs;
       const ArmKinematics plain_kin(round.world, fast_p.perception.gripper, model_ik);
       ASSERT_TRUE(be.kinematics().concurrent());
+      ASSERT_NE(be.kinematics().reach_bound(), nullptr);
       ASSERT_FALSE(plain_kin.concurrent());
+      ASSERT_EQ(plain_kin.reach_bound(), nullptr);
       for (DetectorKind kind : {DetectorKind::VCloud, DetectorKind::GpdHeuristic}) {
-        const Detector fast(kind, fast_p, scorer), plain(kind, plain_p, scorer);
+        const Detector fast(kind, fast_p, scorer), plain(kind, plain_p, plain_scorer);
         Rng r1(seed, 5), r2(seed, 5);
         const Detection a = fast.detect(obs.frames, be.kinematics(), be.joints(), r1);
         const Detection b = plain.detect(obs.frames, plain_kin, be.joints(), r2);
@@ -63,11 +75,52 @@ TEST(FastPaths, ChooseTheSameGraspAsThePaperOrderWithMujocoKinematics) {
                   1e-9)
             << where;
         EXPECT_LT((x.q - y.q).norm(), 1e-6) << where;
-        EXPECT_NEAR(x.value, y.value, 1e-9) << where;
+        // The ranking value carries the score: equal to the runtimes' rounding (below).
+        EXPECT_NEAR(x.value, y.value, 1e-5) << where;
       }
     }
   EXPECT_EQ(compared, 12);
   EXPECT_GE(chosen, 8);  // most rounds give a grasp; the comparison must not be vacuous
+}
+
+// Step VI on oneDNN scores as on OpenCV's dnn to float rounding: the shipped model on every step V
+// survivor of six rounds (three backgrounds, one and two cameras), the largest difference stated
+// and bounded by 1e-5 (scores in [-1, 1]; measured 1.8e-7 on 400 images, bench/BENCHMARKS.md), and
+// no score changes sign unless it is within that of 0.
+TEST(FastPaths, StepSixOnOneDnnScoresAsOnOpenCvToFloatRounding) {
+  const std::string root = VGRASP_SOURCE_DIR;
+  const std::string model = root + "/models/classifier/lenet_17ch.onnx";
+  const GraspClassifier fast_clf(model, 17, 60, 2),
+      plain_clf(model, 17, 60, 2, ClassifierRuntime::OpenCv);
+  ASSERT_EQ(fast_clf.runtime(), ClassifierRuntime::OneDnn) << fast_clf.why_not_onednn();
+  const DetectorParams dp;
+  const ClassifierScorer fast(fast_clf, dp.perception.gripper),
+      plain(plain_clf, dp.perception.gripper);
+  EglContext egl;
+  size_t scored = 0;
+  float worst = 0;
+  for (const char* scene : {"steps", "pillars", "tabletop"})
+    for (int cams : {1, 2}) {
+      const uint64_t seed = 320 + static_cast<uint64_t>(cams);
+      ObservedRound round(root + "/scenes/" + scene + ".yaml", cams, seed, egl);
+      PerceptionParams pp = dp.perception;
+      pp.apply_visibility_filters = true;
+      Rng rng(seed, 5);
+      const PerceptionResult res = perceive(round.obs.frames, pp, rng);
+      const std::vector<float> a = fast.score(res.survivors, res),
+                               b = plain.score(res.survivors, res);
+      ASSERT_EQ(a.size(), b.size());
+      for (size_t i = 0; i < a.size(); ++i) {
+        worst = std::max(worst, std::abs(a[i] - b[i]));
+        if (std::abs(b[i]) > 1e-5f)
+          EXPECT_EQ(a[i] > 0, b[i] > 0) << scene << " " << cams << " " << i;
+      }
+      scored += a.size();
+    }
+  std::printf("%zu survivors scored on both runtimes: largest score difference %.3g\n", scored,
+              static_cast<double>(worst));
+  EXPECT_GE(scored, 300u);
+  EXPECT_LE(worst, 1e-5f);
 }
 
 // The kinematic return and transit (ExecutionParams::kinematic_return, kinematic_transit): the

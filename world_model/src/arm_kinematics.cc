@@ -161,6 +161,29 @@ ArmChain read_chain(const mjModel* m, const mjData* d, const ArmAddresses& a) {
   return c;
 }
 
+// The reach bound (core/kinematics.h) of the chain: the anchors at the zero configuration give
+// the first axis, the second anchor's circle, the links' lengths (fixed: each pair of successive
+// anchors is rigid in one body) and the last anchor in the hand frame (it lies on the last hinge's
+// axis, so the hinge does not move it). The IK accepts a pose within its position tolerance and
+// angle tolerance, so the wrist of an accepted pose may sit that far (angle times the wrist's
+// lever) from the target's: the bound is widened by both, and by a millimetre for rounding.
+ReachBound reach_bound_of(const ArmChain& chain, const Eigen::Isometry3d& T_link6_hand,
+                          const IkParams& p) {
+  Eigen::Vector3d anchors[6], axes[6];
+  const Eigen::Isometry3d T_world_hand =
+      chain.forward(JointVector::Zero(), anchors, axes) * T_link6_hand;
+  ReachBound b;
+  b.axis_point = anchors[0];
+  b.axis = axes[0].normalized();
+  const Eigen::Vector3d v = anchors[1] - anchors[0];
+  b.circle_height = v.dot(b.axis);
+  b.circle_radius = (v - b.circle_height * b.axis).norm();
+  b.wrist_in_hand = T_world_hand.inverse() * anchors[5];
+  for (int k = 1; k < 5; ++k) b.max_distance += (anchors[k + 1] - anchors[k]).norm();
+  b.max_distance += p.position_tolerance + p.angle_tolerance * b.wrist_in_hand.norm() + 0.001;
+  return b;
+}
+
 struct ArmKinematics::Impl {
   std::unique_ptr<detail::QueryModel> q;  // MuJoCo's kinematics (IkParams::model_kinematics)
   const mjModel* m;
@@ -172,6 +195,7 @@ struct ArmKinematics::Impl {
   JointVector lo, hi;
   std::vector<JointVector> starts;  // fixed pseudo-random starts, drawn once
   std::optional<JointVector> hint;  // a typical grasp configuration over the field (see below)
+  ReachBound bound;
 
   // T_world_hand at q, and (if J) the hand origin's Jacobian.
   Eigen::Isometry3d hand(const JointVector& q, Jacobian* J) const {
@@ -228,6 +252,7 @@ ArmKinematics::ArmKinematics(const SceneModel& world, const GripperGeometry& g, 
       I.hi[j] = std::numeric_limits<double>::infinity();
     }
   }
+  I.bound = reach_bound_of(I.chain, I.T_link6_hand, p);
   Rng rng(12345, 1);  // fixed: the IK is a function of its inputs only
   for (int s = 1; s < std::max(1, p.starts); ++s) {
     JointVector q;
@@ -263,6 +288,9 @@ Jacobian ArmKinematics::jacobian(const JointVector& q) const {
 
 JointVector ArmKinematics::lower() const { return impl_->lo; }
 bool ArmKinematics::concurrent() const { return !impl_->p.model_kinematics; }
+const ReachBound* ArmKinematics::reach_bound() const {
+  return impl_->p.reach_bound ? &impl_->bound : nullptr;
+}
 JointVector ArmKinematics::upper() const { return impl_->hi; }
 
 std::optional<JointVector> ArmKinematics::inverse(const Eigen::Isometry3d& T_world_hand,

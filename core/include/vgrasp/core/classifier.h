@@ -1,8 +1,10 @@
 // Paper step VI: the LeNet grasp classifier. The network is an ONNX file (trained by
-// tools/train_classifier.py, shipped in models/classifier/) run with OpenCV's dnn module. Its input
-// is a batch of grasp images [n][channels][pixels][pixels]; its output two logits per image. The
-// score is p(good) - p(bad) = tanh((l1 - l0) / 2), in [-1, 1] as the paper describes (§2.1 VI);
-// candidates scoring <= 0 are dropped.
+// tools/train_classifier.py, shipped in models/classifier/) read by OpenCV's dnn module and run by
+// oneDNN when it is a plain chain of convolutions, max pools, ReLUs and dense layers (the LeNet;
+// 2.9x faster) or by OpenCV otherwise (the PointNet). Its input is a batch of grasp images
+// [n][channels][pixels][pixels]; its output two logits per image. The score is p(good) - p(bad) =
+// tanh((l1 - l0) / 2), in [-1, 1] as the paper describes (§2.1 VI); candidates scoring <= 0 are
+// dropped.
 #pragma once
 
 #include <cmath>
@@ -14,11 +16,23 @@
 
 namespace vgrasp {
 
+// Which library runs the network. Auto: oneDNN when the model is a chain it runs and its logits
+// equal OpenCV's on a probe batch (kRuntimeTolerance), else OpenCV. OneDnn: that or an error.
+enum class ClassifierRuntime { Auto, OneDnn, OpenCv };
+ClassifierRuntime classifier_runtime_from_name(const std::string& name);  // throws listing names
+const char* classifier_runtime_name(ClassifierRuntime r);
+
+// The largest difference between the two runtimes' logits accepted at load, relative to
+// max(1, |logit|): float rounding in another order of summation (measured on the shipped model:
+// bench/BENCHMARKS.md), not another network.
+inline constexpr float kRuntimeTolerance = 1e-4f;
+
 class GraspClassifier {
  public:
   // Loads the model and checks at once that it takes [n, channels, pixels, pixels] and returns
   // [n, 2]; throws vgrasp::Error naming the file otherwise (missing, corrupt, wrong shape).
-  GraspClassifier(const std::string& onnx_path, int channels, int pixels, int threads = 2);
+  GraspClassifier(const std::string& onnx_path, int channels, int pixels, int threads = 2,
+                  ClassifierRuntime runtime = ClassifierRuntime::Auto);
   ~GraspClassifier();
   GraspClassifier(const GraspClassifier&) = delete;
   GraspClassifier& operator=(const GraspClassifier&) = delete;
@@ -29,6 +43,9 @@ class GraspClassifier {
   std::vector<float> score(const std::vector<GraspImage>& images, int batch = 32) const;
 
   const std::string& path() const { return path_; }
+  // The runtime that runs the network (OneDnn or OpenCv), and why not oneDNN when not.
+  ClassifierRuntime runtime() const;
+  const std::string& why_not_onednn() const;
   int channels() const { return channels_; }
   int pixels() const { return pixels_; }
 

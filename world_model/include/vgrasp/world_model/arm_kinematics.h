@@ -21,6 +21,9 @@ struct IkParams {
   // true: forward kinematics and Jacobian through mj_kinematics / mj_jac on the whole world (the
   // plain path, kept to check the arm-chain one against); false: the arm's chain alone.
   bool model_kinematics = false;
+  // true: poses the reach bound (core/kinematics.h) rejects get no IK; false: every pose runs
+  // all its starts (the plain path).
+  bool reach_bound = true;
 };
 
 // Uses the scene model (which must outlive it) with its own mjData: it never moves the world.
@@ -37,6 +40,7 @@ class ArmKinematics final : public Kinematics {
   JointVector upper() const override;
   // The arm-chain path keeps no state between calls; the plain path writes its mjData.
   bool concurrent() const override;
+  const ReachBound* reach_bound() const override;
 
  private:
   struct Impl;

@@ -1,0 +1,36 @@
+// Step VI's network on oneDNN (Intel's deep-learning primitives, Debian's libdnnl): the LeNet of
+// the paper (§2.4) and any other plain chain of convolutions, max pools, ReLUs and dense layers,
+// with the weights OpenCV's ONNX importer read. OpenCV's dnn reaches about a third of what the
+// cores can do on the LeNet's 5 x 5 convolutions; oneDNN's blocked kernels run the same network
+// 2.9x faster on this machine (bench/BENCHMARKS.md). Private to core: classifier.cc chooses it
+// when the model is such a chain and its logits equal OpenCV's on a probe batch.
+#pragma once
+
+#include <memory>
+#include <opencv2/dnn.hpp>
+#include <string>
+
+namespace vgrasp {
+
+class OnednnNet {
+ public:
+  // The chain of `net`, or nullptr with `why` set when it holds a layer this runtime does not
+  // run (then OpenCV runs the model).
+  static std::unique_ptr<OnednnNet> from(cv::dnn::Net& net, int channels, int pixels,
+                                         std::string& why);
+  ~OnednnNet();
+  OnednnNet(const OnednnNet&) = delete;
+  OnednnNet& operator=(const OnednnNet&) = delete;
+
+  // Logits [n][outputs] of n images [n][channels][pixels][pixels] (row-major floats), on
+  // `threads` threads. Not for concurrent calls on one object.
+  void forward(const float* images, int n, float* logits, int threads) const;
+  int outputs() const;
+
+ private:
+  struct Impl;
+  explicit OnednnNet(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vgrasp
