@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
 
 #include "onednn_net.h"
 #include "vgrasp/base/enum_names.h"
@@ -41,7 +42,8 @@ std::vector<float> probe_images(int n, size_t per) {
 }  // namespace
 
 struct GraspClassifier::Impl {
-  mutable cv::dnn::Net net;  // forward() is not const in OpenCV
+  mutable cv::dnn::Net net;   // forward() is not const in OpenCV
+  mutable std::mutex serial;  // OpenCV's net, and oneDNN on the classifier's own threads
   std::unique_ptr<OnednnNet> fast;
   std::string why_not;
   int threads = 1;
@@ -72,10 +74,16 @@ struct GraspClassifier::Impl {
     const bool sizes_ok = ref.total() == static_cast<size_t>(kProbe) * outs;
     std::vector<float> got(static_cast<size_t>(kProbe) * outs);
     if (sizes_ok) {
-      fast->forward(probe.data(), kProbe, got.data(), threads);
       const float* r = ref.ptr<float>();
-      for (size_t i = 0; i < got.size(); ++i)
-        worst = std::max(worst, std::abs(got[i] - r[i]) / std::max(1.f, std::abs(r[i])));
+      // The batch of 32 on the classifier's threads, and the scorer's one-thread chunk.
+      for (const int rows : {kProbe, kOneThreadChunk}) {
+        if (rows == kProbe)
+          fast->forward(probe.data(), rows, got.data(), threads, -1);
+        else
+          fast->forward(probe.data(), rows, got.data(), 1, 0);
+        for (size_t i = 0; i < static_cast<size_t>(rows) * outs; ++i)
+          worst = std::max(worst, std::abs(got[i] - r[i]) / std::max(1.f, std::abs(r[i])));
+      }
     }
     if (!sizes_ok || !(worst <= kRuntimeTolerance)) {
       char buf[160];
@@ -160,38 +168,48 @@ ClassifierInput classifier_input(const std::string& path, int pixels) {
               std::to_string(kPointListSide) + " x " + std::to_string(kPointListSide) + " points)");
 }
 
-std::vector<float> GraspClassifier::score(const std::vector<GraspImage>& images, int batch) const {
-  std::vector<float> scores;
-  scores.reserve(images.size());
+void GraspClassifier::score_into(float* images, int n, int rows, float* scores, int slot) const {
+  if (n <= 0) return;
+  if (n > rows)
+    throw Error(path_ + ": " + std::to_string(n) + " images in a batch of " + std::to_string(rows));
   const size_t per = static_cast<size_t>(channels_) * pixels_ * pixels_;
-  // oneDNN runs every chunk at the full batch, the last one padded with blank images: its kernels
-  // are compiled per batch size and its rounding differs between sizes, and so a candidate's
-  // score is the same whatever its neighbours and their number (OpenCV's is too).
-  const size_t rows = impl_->fast ? static_cast<size_t>(batch)
-                                  : std::min<size_t>(images.size(), static_cast<size_t>(batch));
-  std::vector<float> blob(per * rows, 0.f);
-  std::vector<float> logits(2 * static_cast<size_t>(batch));
-  for (size_t start = 0, n = 0; start < images.size(); start += n) {
-    n = std::min(images.size() - start, static_cast<size_t>(batch));
-    float* dst = blob.data();
+  cv::Mat out;
+  const float* o = nullptr;
+  std::vector<float> logits;
+  if (impl_->fast) {
+    std::fill(images + static_cast<size_t>(n) * per, images + static_cast<size_t>(rows) * per, 0.f);
+    logits.resize(2 * static_cast<size_t>(rows));
+    if (slot >= 0) {
+      impl_->fast->forward(images, rows, logits.data(), 1, slot);
+    } else {
+      std::lock_guard<std::mutex> lock(impl_->serial);
+      impl_->fast->forward(images, rows, logits.data(), impl_->threads, -1);
+    }
+    o = logits.data();
+  } else {
+    std::lock_guard<std::mutex> lock(impl_->serial);
+    out = impl_->opencv_logits(images, n, channels_, pixels_);
+    o = out.ptr<float>();
+  }
+  for (int i = 0; i < n; ++i) scores[i] = logits_to_score(o[2 * i], o[2 * i + 1]);
+}
+
+std::vector<float> GraspClassifier::score(const std::vector<GraspImage>& images, int batch) const {
+  std::vector<float> scores(images.size());
+  const size_t per = static_cast<size_t>(channels_) * pixels_ * pixels_;
+  const size_t rows = std::min(images.size(), static_cast<size_t>(batch));
+  std::vector<float> blob(per * static_cast<size_t>(batch));
+  for (size_t start = 0; start < images.size(); start += rows) {
+    const size_t n = std::min(images.size() - start, rows);
     for (size_t i = 0; i < n; ++i) {
       const GraspImage& im = images[start + i];
       if (im.channels != channels_ || im.pixels != pixels_)
         throw Error(path_ + ": grasp image of " + std::to_string(im.channels) + " x " +
                     std::to_string(im.pixels) + " px does not match the model's " +
                     std::to_string(channels_) + " x " + std::to_string(pixels_));
-      std::copy(im.data.begin(), im.data.end(), dst + i * per);
+      std::copy(im.data.begin(), im.data.end(), blob.data() + i * per);
     }
-    const float* o = logits.data();
-    cv::Mat out;
-    if (impl_->fast) {
-      std::fill(blob.begin() + static_cast<std::ptrdiff_t>(n * per), blob.end(), 0.f);
-      impl_->fast->forward(blob.data(), batch, logits.data(), impl_->threads);
-    } else {
-      out = impl_->opencv_logits(blob.data(), static_cast<int>(n), channels_, pixels_);
-      o = out.ptr<float>();
-    }
-    for (size_t i = 0; i < n; ++i) scores.push_back(logits_to_score(o[2 * i], o[2 * i + 1]));
+    score_into(blob.data(), static_cast<int>(n), batch, scores.data() + start);
   }
   return scores;
 }

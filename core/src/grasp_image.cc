@@ -43,9 +43,11 @@ namespace {
 // shadow, the sum of depth coordinates of unknown samples and their count.
 struct Accumulator {
   int N, projections;
-  std::vector<float> acc;
-  Accumulator(int n, int proj)
-      : N(n), projections(proj), acc(static_cast<size_t>(proj) * n * n * 7, 0.f) {}
+  std::vector<float>& acc;  // the caller's scratch, zeroed here
+  Accumulator(int n, int proj, std::vector<float>& storage)
+      : N(n), projections(proj), acc(storage) {
+    acc.assign(static_cast<size_t>(proj) * n * n * 7, 0.f);
+  }
   float* cell(int proj, int row, int col) {
     return acc.data() + ((static_cast<size_t>(proj) * N + row) * N + col) * 7;
   }
@@ -151,19 +153,19 @@ void add_shadow(const GraspCandidate& c, const OccupancyMap& map, const Volume& 
 }
 
 // The channels from the sums: mean |n| (3), 1 - mean depth, mean shadow depth, per projection.
-void write_channels(const Accumulator& a, bool full, GraspImage& img) {
+void write_channels(const Accumulator& a, bool full, int channels, float* img) {
   const int N = a.N;
   for (int proj = 0; proj < a.projections; ++proj)
     for (int row = 0; row < N; ++row)
       for (int col = 0; col < N; ++col) {
         const float* x = a.cell(proj, row, col);
         auto out = [&](int ch) -> float& {
-          return img.data[(static_cast<size_t>(proj * 5 + ch) * N + row) * N + col];
+          return img[(static_cast<size_t>(proj * 5 + ch) * N + row) * N + col];
         };
         if (x[4] > 0) {
           for (int k = 0; k < 3; ++k) {
-            if (img.channels == 3)
-              img.data[(static_cast<size_t>(k) * N + row) * N + col] = x[k] / x[4];
+            if (channels == 3)
+              img[(static_cast<size_t>(k) * N + row) * N + col] = x[k] / x[4];
             else
               out(k) = x[k] / x[4];
           }
@@ -175,9 +177,9 @@ void write_channels(const Accumulator& a, bool full, GraspImage& img) {
 
 // GPD-style fill: the point channels (|n| and depth) of each empty pixel get the mean of their
 // occupied 3 x 3 neighbours' values; the shadow channel is already splatted per voxel footprint.
-void dilate(const Accumulator& a, bool full, GraspImage& img) {
+void dilate(const Accumulator& a, bool full, int channels, float* img) {
   const int N = a.N, point_channels = full ? 4 : 3;
-  const std::vector<float> before = img.data;
+  const std::vector<float> before(img, img + static_cast<size_t>(channels) * N * N);
   for (int proj = 0; proj < a.projections; ++proj)
     for (int row = 0; row < N; ++row)
       for (int col = 0; col < N; ++col) {
@@ -194,33 +196,40 @@ void dilate(const Accumulator& a, bool full, GraspImage& img) {
           }
         if (n == 0) continue;
         for (int k = 0; k < point_channels; ++k)
-          img.data[(static_cast<size_t>(proj * 5 + k) * N + row) * N + col] = sum[k] / n;
+          img[(static_cast<size_t>(proj * 5 + k) * N + row) * N + col] = sum[k] / n;
       }
 }
 
 }  // namespace
 
 GraspImage GraspImageMaker::make(const GraspCandidate& c) const {
-  if (p_.channels == 4) return points(c);
-  const auto& I = *impl_;
-  const int N = p_.pixels;
-  const Volume v{I.g.depth, I.g.outer_diameter(), p_.volume_height};
   GraspImage img;
   img.channels = p_.channels;
-  img.pixels = N;
-  img.data.assign(static_cast<size_t>(p_.channels) * N * N, 0.f);
-  const bool full = p_.channels >= 15;  // the 15 GPD channels (and for 17 the corridor)
-  Accumulator a(N, full ? 3 : 1);
-  add_points(c, I.cloud, I.normals, I.grid, v, a);
-  if (full) add_shadow(c, I.map, v, a);
-  write_channels(a, full, img);
-  if (p_.dilate) dilate(a, full, img);
-  if (p_.channels == 17) corridor(c, img);
+  img.pixels = p_.pixels;
+  img.data.resize(image_size());
+  ImageScratch scratch;
+  make_into(c, img.data.data(), scratch);
   return img;
 }
 
+void GraspImageMaker::make_into(const GraspCandidate& c, float* out, ImageScratch& scratch) const {
+  std::fill(out, out + image_size(), 0.f);
+  if (p_.channels == 4) return points(c, out);
+  const auto& I = *impl_;
+  const int N = p_.pixels;
+  const Volume v{I.g.depth, I.g.outer_diameter(), p_.volume_height};
+  const bool full = p_.channels >= 15;  // the 15 GPD channels (and for 17 the corridor)
+  Accumulator a(N, full ? 3 : 1, scratch.sums);
+  add_points(c, I.cloud, I.normals, I.grid, v, a);
+  if (full) add_shadow(c, I.map, v, a);
+  write_channels(a, full, p_.channels, out);
+  if (p_.dilate) dilate(a, full, p_.channels, out);
+  if (p_.channels == 17) corridor(c, out, scratch.samples);
+}
+
 // Channels 15 and 16 (the header): the corridor's fill and unknown share, per P1-plane pixel.
-void GraspImageMaker::corridor(const GraspCandidate& c, GraspImage& img) const {
+void GraspImageMaker::corridor(const GraspCandidate& c, float* img,
+                               std::vector<float>& samples) const {
   const auto& I = *impl_;
   const int N = p_.pixels;
   const double x0 = I.g.palm_x() - p_.corridor, x1 = I.g.depth, width = I.g.outer_diameter(),
@@ -232,7 +241,7 @@ void GraspImageMaker::corridor(const GraspCandidate& c, GraspImage& img) const {
     col = std::min(N - 1, static_cast<int>(uy * N));
     return true;
   };
-  float* fill = img.data.data() + static_cast<size_t>(15) * N * N;
+  float* fill = img + static_cast<size_t>(15) * N * N;
   float* unknown = fill + static_cast<size_t>(N) * N;
   const Eigen::Isometry3d T_hand_world = c.T_world_hand.inverse();
   const Eigen::Vector3f centre_w =
@@ -252,7 +261,7 @@ void GraspImageMaker::corridor(const GraspCandidate& c, GraspImage& img) const {
             ny = static_cast<int>(std::ceil(width / r)),
             nz = static_cast<int>(std::ceil(height / r));
   const MapGridView view = I.map.grid_view();
-  std::vector<float> samples(static_cast<size_t>(N) * N, 0.f);
+  samples.assign(static_cast<size_t>(N) * N, 0.f);
   auto bin = [&](double u) { return std::clamp(static_cast<int>(u * N), 0, N - 1); };
   for (int ix = 0; ix < nx; ++ix)
     for (int iy = 0; iy < ny; ++iy) {
@@ -280,7 +289,7 @@ void GraspImageMaker::corridor(const GraspCandidate& c, GraspImage& img) const {
 }
 
 // The point variant (the header): the corridor box's points as a list on the pixel grid.
-GraspImage GraspImageMaker::points(const GraspCandidate& c) const {
+void GraspImageMaker::points(const GraspCandidate& c, float* out) const {
   const auto& I = *impl_;
   const int N = p_.pixels;
   const size_t slots = static_cast<size_t>(N) * N;
@@ -299,18 +308,13 @@ GraspImage GraspImageMaker::points(const GraspCandidate& c) const {
     if (ux < 0 || ux >= 1 || uy < 0 || uy >= 1 || uz < 0 || uz >= 1) return;
     found.emplace_back(static_cast<float>(ux), static_cast<float>(uy), static_cast<float>(uz));
   });
-  GraspImage img;
-  img.channels = 4;
-  img.pixels = N;
-  img.data.assign(4 * slots, 0.f);
-  if (found.empty()) return img;
+  if (found.empty()) return;  // all zero
   const float fill = std::min(1.f, static_cast<float>(found.size()) / static_cast<float>(slots));
   for (size_t k = 0; k < slots; ++k) {
     const size_t j = found.size() > slots ? k * found.size() / slots : k % found.size();
-    for (int ch = 0; ch < 3; ++ch) img.data[ch * slots + k] = found[j][ch];
-    img.data[3 * slots + k] = fill;
+    for (int ch = 0; ch < 3; ++ch) out[ch * slots + k] = found[j][ch];
+    out[3 * slots + k] = fill;
   }
-  return img;
 }
 
 }  // namespace vgrasp

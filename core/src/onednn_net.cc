@@ -154,12 +154,12 @@ struct OnednnNet::Impl {
   // The primitives for one batch size, with their activations.
   struct Plan {
     memory src_user, src, dst, dst_user;
-    dnnl::reorder in, out;
+    Step in, out;  // the layout changes into the first layer and out of the last
     bool reorder_in = false, reorder_out = false;
     std::vector<Step> steps;
   };
-  mutable std::mutex mutex;
-  mutable std::map<int, Plan> plans;
+  mutable std::mutex mutex;  // guards `plans` and `laid_w`, not a plan's execution
+  mutable std::map<std::pair<int, int>, Plan> plans;  // by (batch size, slot)
 
   memory weights_as(size_t i, const memory::desc& d) {
     for (const memory& m : laid_w[i])
@@ -170,6 +170,18 @@ struct OnednnNet::Impl {
     s.wait();
     laid_w[i].push_back(m);
     return m;
+  }
+
+  Step reorder_step(const memory& from, const memory& to) const {
+    dnnl::primitive_attr attr;
+    attr.set_scratchpad_mode(dnnl::scratchpad_mode::user);
+    const dnnl::reorder::primitive_desc pd(from, to, attr);
+    Step st;
+    st.prim = dnnl::reorder(pd);
+    st.args = {{DNNL_ARG_FROM, from},
+               {DNNL_ARG_TO, to},
+               {DNNL_ARG_SCRATCHPAD, memory(pd.scratchpad_desc(), eng)}};
+    return st;
   }
 
   Plan make_plan(int n) {
@@ -190,6 +202,7 @@ struct OnednnNet::Impl {
     for (size_t i = 0; i < layers.size(); ++i) {
       const Layer& y = layers[i];
       primitive_attr attr;
+      attr.set_scratchpad_mode(scratchpad_mode::user);  // per plan: slots run concurrently
       if (y.relu) {
         post_ops po;
         po.append_eltwise(1.f, algorithm::eltwise_relu, 0.f, 0.f);
@@ -207,6 +220,7 @@ struct OnednnNet::Impl {
         src_d = pd.src_desc();
         dst_d = pd.dst_desc();
         st.prim = convolution_forward(pd);
+        st.args[DNNL_ARG_SCRATCHPAD] = memory(pd.scratchpad_desc(), eng);
         st.args[DNNL_ARG_WEIGHTS] = weights_as(i, pd.weights_desc());
         st.args[DNNL_ARG_BIAS] = user_b[i];
       } else if (y.kind == Layer::MaxPool) {
@@ -215,10 +229,11 @@ struct OnednnNet::Impl {
             prop_kind::forward_inference, algorithm::pooling_max,
             first_compute ? memory::desc(cur.dims(), memory::data_type::f32, Tag::nchw) : cur,
             any(out_d), y.stride, y.kernel, y.pad_l, y.pad_r);
-        pooling_forward::primitive_desc pd(d, eng);
+        pooling_forward::primitive_desc pd(d, attr, eng);
         src_d = pd.src_desc();
         dst_d = pd.dst_desc();
         st.prim = pooling_forward(pd);
+        st.args[DNNL_ARG_SCRATCHPAD] = memory(pd.scratchpad_desc(), eng);
       } else {
         const memory::dims w_d = y.spatial_in ? memory::dims{y.c_out, y.c_in, y.h_in, y.w_in}
                                               : memory::dims{y.c_out, y.c_in};
@@ -229,13 +244,14 @@ struct OnednnNet::Impl {
         src_d = pd.src_desc();
         dst_d = pd.dst_desc();
         st.prim = inner_product_forward(pd);
+        st.args[DNNL_ARG_SCRATCHPAD] = memory(pd.scratchpad_desc(), eng);
         st.args[DNNL_ARG_WEIGHTS] = weights_as(i, pd.weights_desc());
         st.args[DNNL_ARG_BIAS] = user_b[i];
       }
       if (first_compute) {
         p.reorder_in = src_d != p.src_user.get_desc();
         p.src = p.reorder_in ? memory(src_d, eng) : p.src_user;
-        if (p.reorder_in) p.in = reorder(p.src_user, p.src);
+        if (p.reorder_in) p.in = reorder_step(p.src_user, p.src);
         cur_mem = p.src;
         first_compute = false;
       }
@@ -249,7 +265,7 @@ struct OnednnNet::Impl {
     p.dst_user = memory({{n, layers.back().c_out}, memory::data_type::f32, Tag::nc}, eng, nullptr);
     p.reorder_out = p.dst.get_desc() != p.dst_user.get_desc();
     if (p.reorder_out)
-      p.out = reorder(p.dst, p.dst_user);
+      p.out = reorder_step(p.dst, p.dst_user);
     else  // the last layer writes the caller's logits
       p.steps.back().args[DNNL_ARG_DST] = p.dst = p.dst_user;
     return p;
@@ -290,18 +306,23 @@ std::unique_ptr<OnednnNet> OnednnNet::from(cv::dnn::Net& net, int channels, int 
 
 int OnednnNet::outputs() const { return static_cast<int>(impl_->layers.back().c_out); }
 
-void OnednnNet::forward(const float* images, int n, float* logits, int threads) const {
-  std::lock_guard<std::mutex> lock(impl_->mutex);
+void OnednnNet::forward(const float* images, int n, float* logits, int threads, int slot) const {
+  Impl::Plan* plan;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    auto it = impl_->plans.find({n, slot});
+    if (it == impl_->plans.end())
+      it = impl_->plans.emplace(std::make_pair(n, slot), impl_->make_plan(n)).first;
+    plan = &it->second;  // map nodes stay put
+  }
+  Impl::Plan& p = *plan;
   omp_set_num_threads(std::max(1, threads));
-  auto it = impl_->plans.find(n);
-  if (it == impl_->plans.end()) it = impl_->plans.emplace(n, impl_->make_plan(n)).first;
-  Impl::Plan& p = it->second;
   dnnl::stream s(impl_->eng);
   p.src_user.set_data_handle(const_cast<float*>(images));
   p.dst_user.set_data_handle(logits);
-  if (p.reorder_in) p.in.execute(s, p.src_user, p.src);
+  if (p.reorder_in) p.in.prim.execute(s, p.in.args);
   for (Impl::Step& st : p.steps) st.prim.execute(s, st.args);
-  if (p.reorder_out) p.out.execute(s, p.dst, p.dst_user);
+  if (p.reorder_out) p.out.prim.execute(s, p.out.args);
   s.wait();
 }
 

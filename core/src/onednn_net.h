@@ -23,8 +23,9 @@ class OnednnNet {
   OnednnNet& operator=(const OnednnNet&) = delete;
 
   // Logits [n][outputs] of n images [n][channels][pixels][pixels] (row-major floats), on
-  // `threads` threads. Not for concurrent calls on one object.
-  void forward(const float* images, int n, float* logits, int threads) const;
+  // `threads` threads, with the activations and scratch memory of `slot`: calls with different
+  // slots may run at once (each primitive gets its own scratchpad), calls with one slot may not.
+  void forward(const float* images, int n, float* logits, int threads, int slot) const;
   int outputs() const;
 
  private:

@@ -110,6 +110,12 @@ TEST(FastPaths, StepSixOnOneDnnScoresAsOnOpenCvToFloatRounding) {
       const std::vector<float> a = fast.score(res.survivors, res),
                                b = plain.score(res.survivors, res);
       ASSERT_EQ(a.size(), b.size());
+      // A score is the candidate's alone: the same, bit for bit, when the candidates come in the
+      // reverse order (other chunks, other threads, other padding).
+      const std::vector<GraspCandidate> reversed(res.survivors.rbegin(), res.survivors.rend());
+      const std::vector<float> r = fast.score(reversed, res);
+      for (size_t i = 0; i < a.size(); ++i)
+        EXPECT_EQ(a[i], r[a.size() - 1 - i]) << scene << " " << cams << " " << i;
       for (size_t i = 0; i < a.size(); ++i) {
         worst = std::max(worst, std::abs(a[i] - b[i]));
         if (std::abs(b[i]) > 1e-5f)

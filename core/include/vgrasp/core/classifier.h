@@ -27,6 +27,10 @@ const char* classifier_runtime_name(ClassifierRuntime r);
 // bench/BENCHMARKS.md), not another network.
 inline constexpr float kRuntimeTolerance = 1e-4f;
 
+// The scorer's chunk on one oneDNN thread: 8 images cost per image what 32 do (0.66 vs 0.65 ms)
+// and leave less padding in each thread's last chunk.
+inline constexpr int kOneThreadChunk = 8;
+
 class GraspClassifier {
  public:
   // Loads the model and checks at once that it takes [n, channels, pixels, pixels] and returns
@@ -41,7 +45,13 @@ class GraspClassifier {
   // buffers in cache: 400 images go 1.6x faster in chunks of 32 than in one batch
   // (bench/BENCHMARKS.md, vgrasp_bench_classifier).
   std::vector<float> score(const std::vector<GraspImage>& images, int batch = 32) const;
-
+  // Scores of the first n images of `images`, a batch buffer with room for `rows` >= n images
+  // [rows][channels][pixels][pixels]: step VI's path, which makes its images straight into it. On
+  // oneDNN every batch runs at `rows` images, those past n blanked here, so that a score does not
+  // depend on how many were scored with it. slot < 0: on the classifier's threads, one call at a
+  // time; slot >= 0 (oneDNN): on one thread with that slot's memory, so that callers on different
+  // slots run at once (the scorer's threads, each making its own chunk's images meanwhile).
+  void score_into(float* images, int n, int rows, float* scores, int slot = -1) const;
   const std::string& path() const { return path_; }
   // The runtime that runs the network (OneDnn or OpenCv), and why not oneDNN when not.
   ClassifierRuntime runtime() const;

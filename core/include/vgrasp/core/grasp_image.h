@@ -73,6 +73,12 @@ struct GraspImage {
   }
 };
 
+// Reusable memory for GraspImageMaker::make_into, one per thread: an image's per-pixel sums take
+// 300 KB, and fresh pages for every candidate cost about as much as filling them.
+struct ImageScratch {
+  std::vector<float> sums, samples;
+};
+
 // Builds grasp images for the candidates of one detection. `cloud`/`normals`: the mapped cloud and
 // its outward normals (generate_candidates' normals_out); `map` supplies the shadow channel.
 // Throws vgrasp::Error for a bad channel count or size, or normals that do not match the cloud.
@@ -83,11 +89,15 @@ class GraspImageMaker {
                   const GraspImageParams& p = {});
   ~GraspImageMaker();
   GraspImage make(const GraspCandidate& c) const;
+  // The same image written over out[0 .. image_size()), with `scratch` for the sums (the step VI
+  // path: straight into the classifier's batch, no image allocated).
+  void make_into(const GraspCandidate& c, float* out, ImageScratch& scratch) const;
+  size_t image_size() const { return static_cast<size_t>(p_.channels) * p_.pixels * p_.pixels; }
   const GraspImageParams& params() const { return p_; }
 
  private:
-  void corridor(const GraspCandidate& c, GraspImage& img) const;
-  GraspImage points(const GraspCandidate& c) const;
+  void corridor(const GraspCandidate& c, float* out, std::vector<float>& samples) const;
+  void points(const GraspCandidate& c, float* out) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   GraspImageParams p_;

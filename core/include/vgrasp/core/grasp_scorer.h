@@ -39,11 +39,14 @@ class GraspScorer {
 class GraspClassifier;
 
 // The paper's scorer: GPD-style grasp images (grasp_image.h) of every candidate, built on
-// `threads` threads, scored by the LeNet in chunks of `batch`.
+// `threads` threads straight into a batch buffer of `batch` images that the LeNet then scores,
+// chunk by chunk. The buffer and the images' scratch are kept between detections (fresh pages for
+// every image cost about as much as making it); one detection at a time uses them.
 class ClassifierScorer final : public GraspScorer {
  public:
   ClassifierScorer(const GraspClassifier& classifier, const GripperGeometry& g, int batch = 32,
                    int threads = 2);
+  ~ClassifierScorer() override;
   std::string name() const override { return "onnx"; }
   std::vector<float> score(const std::vector<GraspCandidate>& candidates,
                            const PerceptionResult& perception,
@@ -53,6 +56,8 @@ class ClassifierScorer final : public GraspScorer {
   const GraspClassifier& clf_;
   GripperGeometry g_;
   int batch_, threads_;
+  struct Buffers;
+  std::unique_ptr<Buffers> buffers_;
 };
 
 // The scorer names an experiment accepts (--scorer); throws listing them.
