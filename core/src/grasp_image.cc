@@ -263,14 +263,22 @@ void GraspImageMaker::corridor(const GraspCandidate& c, float* img,
   const MapGridView view = I.map.grid_view();
   samples.assign(static_cast<size_t>(N) * N, 0.f);
   auto bin = [&](double u) { return std::clamp(static_cast<int>(u * N), 0, N - 1); };
-  for (int ix = 0; ix < nx; ++ix)
+  // The samples' hand coordinates per axis, and T_world_hand * q as Eigen evaluates it,
+  // ((R0 x + R1 y) + R2 z) + t, with the first two terms summed once per column: the same
+  // doubles, bit for bit, for a fifth of the arithmetic (the corridor holds ~45,000 samples).
+  std::vector<double> zs(static_cast<size_t>(nz));
+  for (int iz = 0; iz < nz; ++iz)
+    zs[static_cast<size_t>(iz)] = -height / 2 + (iz + 0.5) * height / nz;
+  const Eigen::Matrix3d R = c.T_world_hand.linear();
+  const Eigen::Vector3d t = c.T_world_hand.translation();
+  for (int ix = 0; ix < nx; ++ix) {
+    const Eigen::Vector3d ax = R.col(0) * (x0 + (ix + 0.5) * (x1 - x0) / nx);
     for (int iy = 0; iy < ny; ++iy) {
+      const Eigen::Vector3d axy = ax + R.col(1) * (-width / 2 + (iy + 0.5) * width / ny);
       int seen_unknown = 0;
       for (int iz = 0; iz < nz; ++iz) {
-        const Eigen::Vector3d q(x0 + (ix + 0.5) * (x1 - x0) / nx,
-                                -width / 2 + (iy + 0.5) * width / ny,
-                                -height / 2 + (iz + 0.5) * height / nz);
-        const Eigen::Vector3f w = (c.T_world_hand * q).cast<float>();
+        const Eigen::Vector3f w =
+            ((axy + R.col(2) * zs[static_cast<size_t>(iz)]) + t).cast<float>();
         seen_unknown +=
             view.states ? view.at(w) == 0 : I.map.state(w) == OccupancyMap::State::Unknown;
       }
@@ -284,6 +292,7 @@ void GraspImageMaker::corridor(const GraspCandidate& c, float* img,
           samples[static_cast<size_t>(rr) * N + cc] += 1.f;
         }
     }
+  }
   for (int k = 0; k < N * N; ++k)
     if (samples[static_cast<size_t>(k)] > 0) unknown[k] /= samples[static_cast<size_t>(k)];
 }

@@ -2,10 +2,12 @@
 // a candidate whose finger reaches into space no camera saw is removed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "synthetic.h"
 #include "vgrasp/base/error.h"
+#include "vgrasp/base/random.h"
 #include "vgrasp/core/candidates.h"
 #include "vgrasp/core/grasp_image.h"
 #include "vgrasp/core/occupancy_map.h"
@@ -411,6 +413,70 @@ TEST(GraspImage, TheCorridorChannelsShowAnObstacleOnTheWayInAndAnEmptyClosingReg
   const GraspImage empty = image({kBox}, top_down({0.12, 0, 0.06}), p17);
   EXPECT_EQ(fill_in_rows(empty, 0, 59), 0.0);
   EXPECT_GT(fill_in_rows(clear, top_row, 59), 20.0);
+}
+
+// Channel 16 by its definition, for hands in 40 orientations over the box and the slab that
+// shadows it: per pixel, the mean over the map-resolution sample columns whose footprint covers it
+// of the share of each column's samples (at their centres, T_world_hand * q) that the map calls
+// unknown. Equal bit for bit: the image's loop sums the same terms in the same order, however it
+// computes T_world_hand * q.
+TEST(GraspImage, TheCorridorsUnknownShareIsTheMapsBySampleDefinition) {
+  const synthetic::Box slab{{-0.02, -0.05, 0.09}, {0.02, 0.05, 0.11}};
+  Scene s({kBox, slab}, {synthetic::rig_camera(0), synthetic::rig_camera(1)});
+  CandidateParams cp;
+  cp.num_candidates = 50;
+  Rng rng(1);
+  std::vector<Eigen::Vector3f> normals;
+  generate_candidates(s.cloud, *s.map, s.views, s.g, cp, rng, nullptr, &normals);
+  GraspImageParams p17;
+  p17.channels = 17;
+  const GraspImageMaker maker(s.cloud, normals, *s.map, s.g, p17);
+  const int N = p17.pixels;
+  const double x0 = s.g.palm_x() - p17.corridor, x1 = s.g.depth, width = s.g.outer_diameter(),
+               height = std::max(p17.volume_height, 2.0 * s.g.wrist_radius),
+               r = s.map->resolution();
+  const int nx = static_cast<int>(std::ceil((x1 - x0) / r)),
+            ny = static_cast<int>(std::ceil(width / r)),
+            nz = static_cast<int>(std::ceil(height / r));
+  auto bin = [&](double u) { return std::clamp(static_cast<int>(u * N), 0, N - 1); };
+  Rng poses(9, 2);
+  double unknown_total = 0;
+  for (int k = 0; k < 40; ++k) {
+    GraspCandidate c;
+    c.T_world_hand.linear() =
+        Eigen::Quaterniond(poses.normal(), poses.normal(), poses.normal(), poses.normal())
+            .normalized()
+            .toRotationMatrix();
+    c.T_world_hand.translation() =
+        Eigen::Vector3d(0.03 * poses.normal(), 0.03 * poses.normal(), 0.03 + 0.1 * poses.uniform());
+    std::vector<float> unknown(static_cast<size_t>(N) * N, 0.f), count(unknown.size(), 0.f);
+    for (int ix = 0; ix < nx; ++ix)
+      for (int iy = 0; iy < ny; ++iy) {
+        int seen = 0;
+        for (int iz = 0; iz < nz; ++iz) {
+          const Eigen::Vector3d q(x0 + (ix + 0.5) * (x1 - x0) / nx,
+                                  -width / 2 + (iy + 0.5) * width / ny,
+                                  -height / 2 + (iz + 0.5) * height / nz);
+          seen += s.map->state((c.T_world_hand * q).cast<float>()) == OccupancyMap::State::Unknown;
+        }
+        const double e = 1e-9;
+        for (int row = bin(static_cast<double>(ix) / nx); row <= bin((ix + 1.0) / nx - e); ++row)
+          for (int col = bin(static_cast<double>(iy) / ny); col <= bin((iy + 1.0) / ny - e);
+               ++col) {
+            unknown[static_cast<size_t>(row) * N + col] += static_cast<float>(seen) / nz;
+            count[static_cast<size_t>(row) * N + col] += 1.f;
+          }
+      }
+    const GraspImage im = maker.make(c);
+    for (int row = 0; row < N; ++row)
+      for (int col = 0; col < N; ++col) {
+        const size_t i = static_cast<size_t>(row) * N + col;
+        const float want = count[i] > 0 ? unknown[i] / count[i] : 0.f;
+        ASSERT_EQ(im.at(16, row, col), want) << "pose " << k << " pixel " << row << "," << col;
+        unknown_total += want;
+      }
+  }
+  EXPECT_GT(unknown_total, 100.0);  // the poses do look into unknown space
 }
 
 // The point variant (channels 4) of the same hand-built scenes: the listed points are where the
