@@ -65,9 +65,9 @@ TEST(Experiment, SameSeedsAndConfigGiveTheSameTrialLogByteForByte) {
   EXPECT_EQ(logs[0], logs[1]);
 }
 
-// The first round of the committed Table 2 (results/table2, `tools/table2.sh --diagnose`: --full
-// --clearance --palm-sight, evaluation seed 1000, steps, 1 camera, vcloud), run again: every record
-// as committed. The classifier's float scores (and eq. 2's values made from them) may differ in the
+// The first round of the committed Table 2 (results/table2, `tools/table2.sh`: --full --clearance
+// --palm-sight, evaluation seed 1000, steps, 1 camera, vcloud), run again: every record as
+// committed. The classifier's float scores (and eq. 2's values made from them) may differ in the
 // 7th digit between CPUs (measured: docs/records/rooms/measurements.md); everything else is
 // compared exactly.
 TEST(Experiment, TheCommittedTable2RoundIsReproduced) {
@@ -78,7 +78,6 @@ TEST(Experiment, TheCommittedTable2RoundIsReproduced) {
   ds.params.perception.visibility.palm_line_of_sight = true;  // --palm-sight
   sim::SimRoundOptions so;
   so.scenes_dir = kRoot + "/scenes";
-  so.diagnose = true;  // tools/table2.sh --diagnose: the labels and carry records too
   bench::ExperimentParams p;
   p.rounds = 1;
   p.first_seed = 1000;
