@@ -24,7 +24,11 @@ add_library(vgrasp_core
   src/detector.cc
   src/background.cc
 )
-find_package(dnnl CONFIG REQUIRED)
-target_include_directories(vgrasp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vgrasp_core PUBLIC vgrasp_base Eigen3::Eigen Threads::Threads PRIVATE octomap octomath nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn DNNL::dnnl gomp)
+# oneDNN, step VI's runtime (src/onednn_net.h): the CPU library and its headers. Not through its
+# CMake package, which Debian builds with a GPU runtime and which then asks for OpenCL's
+# development files (only recommended by libdnnl-dev, and unused here).
+find_library(DNNL_LIBRARY dnnl REQUIRED)
+find_path(DNNL_INCLUDE_DIR oneapi/dnnl/dnnl.hpp REQUIRED)
+target_include_directories(vgrasp_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include PRIVATE ${DNNL_INCLUDE_DIR})
+target_link_libraries(vgrasp_core PUBLIC vgrasp_base Eigen3::Eigen Threads::Threads PRIVATE octomap octomath nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs opencv_dnn ${DNNL_LIBRARY} gomp)
 
