@@ -1,7 +1,8 @@
 // Benchmark of paper step VI: grasp images per second (core/grasp_image.h) on the
 // candidates of a rendered round, and classifier images per second (core/classifier.h, the shipped
-// ONNX LeNet through OpenCV dnn) for batches the size the paper's method feeds (~130 survivors) and
-// the reference feeds (~400), with 1 and 2 threads. Medians over repetitions.
+// ONNX LeNet on OpenCV's dnn and on oneDNN, with their largest score difference) for batches the
+// size the paper's method feeds (~130 survivors) and the reference feeds (~400), with 1 and 2
+// threads. Medians over repetitions.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -1,9 +1,9 @@
 // Step VI's network on oneDNN (Intel's deep-learning primitives, Debian's libdnnl): the LeNet of
 // the paper (§2.4) and any other plain chain of convolutions, max pools, ReLUs and dense layers,
-// with the weights OpenCV's ONNX importer read. OpenCV's dnn reaches about a third of what the
-// cores can do on the LeNet's 5 x 5 convolutions; oneDNN's blocked kernels run the same network
-// 2.9x faster on this machine (bench/BENCHMARKS.md). Private to core: classifier.cc chooses it
-// when the model is such a chain and its logits equal OpenCV's on a probe batch.
+// with the weights OpenCV's ONNX importer read. oneDNN's blocked kernels run the 17-channel LeNet
+// 2.6x faster than OpenCV's dnn on this machine (0.70 vs 1.85 ms per image on one core;
+// bench/BENCHMARKS.md). Private to core: classifier.cc chooses it when the model is such a chain
+// and its logits equal OpenCV's on a probe batch.
 #pragma once
 
 #include <memory>
